@@ -1,0 +1,5 @@
+"""aerotraj: the aircraft equations of motion of Phillips, *Mechanics of Flight*, Ch. 7,
+as symbolic CasADi models, reused for simulation, trajectory optimisation, trim and
+linearization."""
+
+__version__ = "0.1.0"
