@@ -1,0 +1,668 @@
+"""The `Trajectory` result type, shared by `simulate` and `ocp`.
+
+A trajectory is a set of named signals sampled on a strictly monotonic grid of one
+independent variable (time ``t`` [s], or range ``x_f`` [ft] when the equations are
+written with range as the independent variable, Phillips eq. 7.3.37). It knows the unit
+and description of every signal, reads values at any point inside its range, writes
+and reads CSV and JSON exactly, and plots itself. See DESIGN.md, "Results are objects,
+not tuples".
+
+Trajectories are immutable: the arrays are stored read-only and derived signals are
+added by `Trajectory.with_signals`, which returns a new object.
+"""
+
+import csv
+import difflib
+import io
+import json
+from collections.abc import Mapping
+from types import MappingProxyType
+
+import numpy as np
+
+from aerotraj.units import convert, UnitError
+
+__all__ = ["Trajectory"]
+
+
+def _readonly(values, name, n):
+    """Return `values` as a new read-only 1-D float array of length `n`."""
+    arr = np.array(values, dtype=float)
+    if arr.ndim != 1 or (n is not None and arr.shape[0] != n):
+        want = "a 1-D array" if n is None else f"a 1-D array of {n} values like grid"
+        raise ValueError(f"{name} must be {want}, got shape {arr.shape}")
+    arr.flags.writeable = False
+    return arr
+
+
+def _strict_direction(values):
+    """+1 if `values` strictly increase, -1 if they strictly decrease, else 0."""
+    if values.size < 2:
+        return 1
+    steps = np.diff(values)
+    if np.all(steps > 0):
+        return 1
+    if np.all(steps < 0):
+        return -1
+    return 0
+
+
+def _jsonable(obj, where):
+    """Copy `obj` into plain JSON types (numpy scalars and arrays become floats/lists)."""
+    if isinstance(obj, np.ndarray):
+        return _jsonable(obj.tolist(), where)
+    if isinstance(obj, np.generic):
+        return obj.item()
+    if obj is None or isinstance(obj, (str, bool, int, float)):
+        return obj
+    if isinstance(obj, Mapping):
+        out = {}
+        for key, val in obj.items():
+            if not isinstance(key, str):
+                raise TypeError(f"{where} has a non-string key {key!r}; JSON keys are strings")
+            out[key] = _jsonable(val, f"{where}[{key!r}]")
+        return out
+    if isinstance(obj, (list, tuple)):
+        return [_jsonable(val, f"{where}[{i}]") for i, val in enumerate(obj)]
+    raise TypeError(f"{where} of type {type(obj).__name__} is not JSON-serialisable")
+
+
+def _csv_row(fields):
+    """Format one CSV row (quoted where needed) without a line terminator."""
+    buffer = io.StringIO()
+    csv.writer(buffer, lineterminator="").writerow(fields)
+    return buffer.getvalue()
+
+
+def _parse_csv_row(line):
+    """Parse one CSV row."""
+    return next(csv.reader([line]))
+
+
+_CSV_UNITS = "# units: "
+_CSV_DESCRIPTIONS = "# descriptions: "
+_CSV_META = "# meta: "
+
+
+class Trajectory:
+    """Named signals sampled on a grid of one independent variable.
+
+    Parameters
+    ----------
+    independent : str
+        Name of the independent variable, e.g. ``"t"`` [s] or ``"x_f"`` [ft].
+    grid : array_like, shape (n,)
+        Finite, strictly monotonic (increasing or decreasing) values of the independent
+        variable, ``n >= 1``.
+    signals : mapping of str to array_like, shape (n,)
+        Sampled signals by name, e.g. ``{"theta": ..., "u": ...}``. Must not contain
+        `independent` (it is `grid`, and is readable as ``traj[independent]``).
+    units : mapping of str to str, optional
+        Unit string of each signal or of the independent variable (e.g. ``"ft/s"``,
+        ``"rad"``); names not given get ``""``. Units in `aerotraj.units.UNITS` can be
+        converted for display by `plot`.
+    descriptions : mapping of str to str, optional
+        Human-readable description of each signal (used as axis label); default ``""``.
+    meta : mapping, optional
+        Free information about how the trajectory was made: solver status and
+        statistics, the event that stopped a run (``meta["stop"]``), and so on. It must
+        be JSON-serialisable (numpy scalars and arrays allowed) to write `to_json`.
+    interpolant : callable, optional
+        ``interpolant(s) -> dict[name, value]`` giving signals at a value ``s`` of the
+        independent variable inside the grid range, e.g. the collocation polynomial of
+        an optimal-control solution or the dense output of an integrator. Used by
+        `at`; signals it does not return are interpolated linearly. It is not written
+        to files.
+
+    Raises
+    ------
+    ValueError
+        If `grid` is not finite and strictly monotonic, a signal's length differs from
+        the grid's (the message names the signal), or `units`/`descriptions` name an
+        unknown signal.
+    TypeError
+        If a name, unit or description is not a string, or `interpolant` is not callable.
+
+    Examples
+    --------
+    >>> traj = Trajectory("t", [0.0, 1.0, 2.0], {"x_f": [0.0, 10.0, 20.0]},
+    ...                   units={"t": "s", "x_f": "ft"})
+    >>> traj.final["x_f"], traj.units["x_f"]
+    (20.0, 'ft')
+    >>> traj.at(1.5)["x_f"]
+    15.0
+    """
+
+    def __init__(self, independent, grid, signals, units=None, descriptions=None,
+                 meta=None, interpolant=None):
+        if not isinstance(independent, str) or not independent:
+            raise TypeError(f"independent must be a non-empty str, got {independent!r}")
+        grid = _readonly(grid, "grid", None)
+        if grid.size == 0:
+            raise ValueError("grid must hold at least one point, got an empty array")
+        if not np.all(np.isfinite(grid)):
+            raise ValueError("grid must be finite, got NaN or infinite values")
+        if _strict_direction(grid) == 0:
+            steps = np.diff(grid)
+            bad = int(np.flatnonzero(steps * np.sign(steps[0]) <= 0)[0])
+            raise ValueError(
+                f"grid must be strictly monotonic (increasing or decreasing); "
+                f"grid[{bad}] = {float(grid[bad])!r} and "
+                f"grid[{bad + 1}] = {float(grid[bad + 1])!r} "
+                f"break the order"
+            )
+        if interpolant is not None and not callable(interpolant):
+            raise TypeError(f"interpolant must be callable or None, got {interpolant!r}")
+
+        data = {independent: grid}
+        for name, values in dict(signals).items():
+            if not isinstance(name, str) or not name:
+                raise TypeError(f"signal names must be non-empty str, got {name!r}")
+            if name == independent:
+                raise ValueError(
+                    f"signals must not contain the independent variable {name!r}; "
+                    f"it is given by grid"
+                )
+            data[name] = _readonly(values, f"signal {name!r}", grid.size)
+
+        self._independent = independent
+        self._data = data
+        self._names = tuple(data)
+        self._units = MappingProxyType(self._labels(units, "units"))
+        self._descriptions = MappingProxyType(self._labels(descriptions, "descriptions"))
+        self._meta = MappingProxyType(dict(meta or {}))
+        self._interpolant = interpolant
+
+    def _labels(self, given, argument):
+        """Complete mapping name -> str from the partial mapping `given`."""
+        given = dict(given or {})
+        for name, text in given.items():
+            if name not in self._data:
+                raise ValueError(
+                    f"{argument} names {name!r}, which is not a signal; "
+                    f"signals: {', '.join(self._names)}"
+                )
+            if not isinstance(text, str):
+                raise TypeError(f"{argument}[{name!r}] must be a str, got {text!r}")
+        return {name: given.get(name, "") for name in self._names}
+
+    # ------------------------------------------------------------------ access
+    @property
+    def independent(self):
+        """str: Name of the independent variable."""
+        return self._independent
+
+    @property
+    def grid(self):
+        """ndarray: The (read-only) values of the independent variable."""
+        return self._data[self._independent]
+
+    @property
+    def names(self):
+        """tuple of str: All signal names, the independent variable first."""
+        return self._names
+
+    @property
+    def units(self):
+        """Mapping: Unit string of every name (``""`` where none was given)."""
+        return self._units
+
+    @property
+    def descriptions(self):
+        """Mapping: Description of every name (``""`` where none was given)."""
+        return self._descriptions
+
+    @property
+    def meta(self):
+        """Mapping: Free information (solver status, stop event, ...), read-only view."""
+        return self._meta
+
+    def __len__(self):
+        """Number of grid points."""
+        return self.grid.size
+
+    def __contains__(self, name):
+        return name in self._data
+
+    def __getitem__(self, name):
+        """The read-only array of signal `name` (the independent variable included).
+
+        Raises
+        ------
+        KeyError
+            If there is no such signal; the message lists close matches and all names.
+        TypeError
+            If `name` is not a str (signals are indexed by name, not position).
+        """
+        if not isinstance(name, str):
+            raise TypeError(
+                f"signals are indexed by name (str), got {type(name).__name__} {name!r}; "
+                f"names: {', '.join(self._names)}"
+            )
+        try:
+            return self._data[name]
+        except KeyError:
+            raise KeyError(self._unknown(name)) from None
+
+    def _unknown(self, name):
+        """Message for an unknown signal `name`."""
+        close = difflib.get_close_matches(name, self._names, n=3)
+        hint = f" (did you mean {' or '.join(map(repr, close))}?)" if close else ""
+        return (f"no signal {name!r} in this trajectory{hint}; "
+                f"available: {', '.join(self._names)}")
+
+    def _check_name(self, name, argument):
+        """Raise a helpful KeyError if `name` (given as `argument`) is not a signal."""
+        if name not in self._data:
+            raise KeyError(f"{argument}: {self._unknown(name)}")
+
+    @property
+    def initial(self):
+        """dict: Value of every signal at the first grid point."""
+        return {name: float(arr[0]) for name, arr in self._data.items()}
+
+    @property
+    def final(self):
+        """dict: Value of every signal at the last grid point."""
+        return {name: float(arr[-1]) for name, arr in self._data.items()}
+
+    def at(self, value, along=None):
+        """Values of all signals where the independent variable (or `along`) is `value`.
+
+        Parameters
+        ----------
+        value : float
+            Value of the independent variable, or of signal `along`, in its unit.
+        along : str, optional
+            Name of a strictly monotonic signal to locate the point by, e.g.
+            ``at(300.0, along="x_f")`` for the state at a range of 300 ft. Default: the
+            independent variable.
+
+        Returns
+        -------
+        dict of str to float
+            Every signal at that point; the locating signal equals `value` exactly.
+            With `along` None (or the independent variable) and an `interpolant` given
+            at construction, the signals it returns come from it; all others (and
+            every signal when `along` names another signal) are interpolated linearly
+            between grid points.
+
+        Raises
+        ------
+        ValueError
+            If `value` lies outside the range covered by the locating signal (nothing
+            is extrapolated or clipped), or `along` is not strictly monotonic.
+        KeyError
+            If `along` is not a signal.
+        """
+        value = float(value)
+        name = self._independent if along is None else along
+        self._check_name(name, "along")
+        key = self._data[name]
+        if _strict_direction(key) == 0:
+            raise ValueError(
+                f"signal {name!r} is not strictly monotonic, so at(..., along={name!r}) "
+                f"is ambiguous; locate the point by a monotonic signal or by "
+                f"{self._independent!r}"
+            )
+        low, high = float(key.min()), float(key.max())
+        if not low <= value <= high:
+            unit = f" {self._units[name]}" if self._units[name] else ""
+            raise ValueError(
+                f"{name} = {value!r} is outside the range covered by this trajectory: "
+                f"{name} from {low!r} to {high!r}{unit}"
+            )
+        out = self._linear(key, value)
+        if name == self._independent and self._interpolant is not None:
+            out.update(self._from_interpolant(value))
+        out[name] = value
+        return out
+
+    def _linear(self, key, value):
+        """Linear interpolation of every signal where monotonic array `key` is `value`."""
+        if key.size == 1:
+            return {name: float(arr[0]) for name, arr in self._data.items()}
+        ascending = key if key[-1] > key[0] else key[::-1]
+        i = int(np.clip(np.searchsorted(ascending, value, side="right") - 1,
+                        0, key.size - 2))
+        w = (value - ascending[i]) / (ascending[i + 1] - ascending[i])
+        if ascending is not key:  # map the segment back onto the original order
+            i, w = key.size - 2 - i, 1.0 - w
+        return {name: float((1.0 - w) * arr[i] + w * arr[i + 1])
+                for name, arr in self._data.items()}
+
+    def _from_interpolant(self, value):
+        """Signals returned by the interpolant at `value`, checked and as floats."""
+        result = {}
+        for name, val in dict(self._interpolant(value)).items():
+            if name not in self._data:
+                raise ValueError(
+                    f"the trajectory's interpolant returned {name!r}, which is not a "
+                    f"signal; signals: {', '.join(self._names)}"
+                )
+            try:
+                result[name] = float(np.asarray(val, dtype=float).reshape(()))
+            except (TypeError, ValueError) as err:
+                raise ValueError(
+                    f"the trajectory's interpolant returned {val!r} for {name!r}; "
+                    f"expected one number"
+                ) from err
+        return result
+
+    def with_signals(self, *, units=None, descriptions=None, **arrays):
+        """A new trajectory with extra (derived) signals on the same grid.
+
+        Parameters
+        ----------
+        units, descriptions : mapping of str to str, optional
+            Units and descriptions of the new signals.
+        **arrays : array_like, shape (n,)
+            New signals by name, e.g. ``with_signals(V=np.hypot(traj["u"], traj["w"]),
+            units={"V": "ft/s"})``.
+
+        Returns
+        -------
+        Trajectory
+            This trajectory's signals, units, descriptions, meta and interpolant plus
+            the new signals (which `at` interpolates linearly). `self` is unchanged.
+
+        Raises
+        ------
+        ValueError
+            If a new name is already a signal, `units`/`descriptions` name a signal
+            that is not new, or an array's length differs from the grid's.
+        """
+        for name in arrays:
+            if name in self._data:
+                raise ValueError(f"signal {name!r} already exists; trajectories are "
+                                 f"immutable, give the derived signal a new name")
+        for argument, given in (("units", units), ("descriptions", descriptions)):
+            for name in dict(given or {}):
+                if name not in arrays:
+                    raise ValueError(f"{argument} names {name!r}, which is not one of "
+                                     f"the new signals {', '.join(arrays) or '(none)'}")
+        signals = {n: a for n, a in self._data.items() if n != self._independent}
+        return type(self)(
+            self._independent, self.grid, {**signals, **arrays},
+            units={**self._units, **dict(units or {})},
+            descriptions={**self._descriptions, **dict(descriptions or {})},
+            meta=self._meta, interpolant=self._interpolant,
+        )
+
+    # ------------------------------------------------------------------ files
+    def to_dict(self):
+        """The trajectory as a JSON-ready dict (the interpolant is not included).
+
+        Returns
+        -------
+        dict
+            Keys ``independent`` (str), ``grid`` (list of float), ``signals`` (name ->
+            list of float, the independent variable excluded), ``units`` and
+            ``descriptions`` (name -> str, every name) and ``meta`` (plain JSON types:
+            numpy scalars become numbers, arrays and tuples become lists).
+
+        Raises
+        ------
+        TypeError
+            If `meta` holds something JSON cannot represent (the message names it).
+        """
+        return {
+            "independent": self._independent,
+            "grid": self.grid.tolist(),
+            "signals": {n: a.tolist() for n, a in self._data.items()
+                        if n != self._independent},
+            "units": dict(self._units),
+            "descriptions": dict(self._descriptions),
+            "meta": _jsonable(dict(self._meta), "meta"),
+        }
+
+    @classmethod
+    def from_dict(cls, data):
+        """Build a trajectory from the dict written by `to_dict`.
+
+        Parameters
+        ----------
+        data : mapping
+            With keys ``independent``, ``grid``, ``signals`` and optionally ``units``,
+            ``descriptions``, ``meta``.
+
+        Returns
+        -------
+        Trajectory
+
+        Raises
+        ------
+        ValueError
+            If a required key is missing (or the contents are invalid, as in the
+            constructor).
+        """
+        missing = [k for k in ("independent", "grid", "signals") if k not in data]
+        if missing:
+            raise ValueError(f"trajectory data lacks {', '.join(missing)}; "
+                             f"found keys: {', '.join(map(str, data))}")
+        return cls(data["independent"], data["grid"], data["signals"],
+                   units=data.get("units"), descriptions=data.get("descriptions"),
+                   meta=data.get("meta"))
+
+    def to_json(self, path):
+        """Write the trajectory to a JSON file (see `to_dict`); `from_json` reads it.
+
+        Floats are written with full precision, so the round trip is exact; non-finite
+        signal values are written as ``NaN``/``Infinity`` (Python's JSON extension).
+
+        Parameters
+        ----------
+        path : str or path-like
+            File to write (overwritten).
+        """
+        data = self.to_dict()
+        with open(path, "w", encoding="utf-8") as f:
+            json.dump(data, f)
+
+    @classmethod
+    def from_json(cls, path):
+        """Read a trajectory written by `to_json`.
+
+        Parameters
+        ----------
+        path : str or path-like
+            JSON file.
+
+        Returns
+        -------
+        Trajectory
+            Equal to the one written, without its interpolant.
+        """
+        with open(path, encoding="utf-8") as f:
+            return cls.from_dict(json.load(f))
+
+    def to_csv(self, path):
+        """Write the trajectory to a CSV file; `read_csv` reads it back exactly.
+
+        The first row holds the names (the independent variable first), the second,
+        a comment row ``# units: ...``, the units in the same order; two more comment
+        rows hold the descriptions and meta as JSON. Values are written with 17
+        significant digits (``%.17g``), enough to round-trip every float. Readers that
+        skip ``#`` comments (``pandas.read_csv(path, comment="#")``,
+        ``numpy.genfromtxt(path, delimiter=",", names=True)``) read the table.
+
+        Parameters
+        ----------
+        path : str or path-like
+            File to write (overwritten).
+
+        Raises
+        ------
+        TypeError
+            If `meta` is not JSON-serialisable.
+        """
+        meta = json.dumps(_jsonable(dict(self._meta), "meta"))
+        columns = [self._data[name] for name in self._names]
+        with open(path, "w", encoding="utf-8", newline="") as f:
+            f.write(_csv_row(self._names) + "\n")
+            f.write(_CSV_UNITS + _csv_row([self._units[n] for n in self._names]) + "\n")
+            f.write(_CSV_DESCRIPTIONS + json.dumps(dict(self._descriptions)) + "\n")
+            f.write(_CSV_META + meta + "\n")
+            for row in zip(*columns):
+                f.write(",".join(format(x, ".17g") for x in row) + "\n")
+
+    @classmethod
+    def read_csv(cls, path):
+        """Read a trajectory written by `to_csv`.
+
+        The first column is the independent variable. The ``# units:``,
+        ``# descriptions:`` and ``# meta:`` comment rows are optional.
+
+        Parameters
+        ----------
+        path : str or path-like
+            CSV file.
+
+        Returns
+        -------
+        Trajectory
+
+        Raises
+        ------
+        ValueError
+            If a row's number of fields differs from the header's or a value is not a
+            number (the message gives the line number).
+        """
+        with open(path, encoding="utf-8", newline="") as f:
+            lines = f.read().splitlines()
+        if not lines:
+            raise ValueError(f"{path}: empty file, expected a header row of names")
+        names = _parse_csv_row(lines[0])
+        repeated = sorted({n for n in names if names.count(n) > 1})
+        if repeated:
+            raise ValueError(f"{path}: the header repeats {', '.join(repeated)}")
+        units, descriptions, meta, rows = None, None, None, []
+        for number, line in enumerate(lines[1:], start=2):
+            if line.startswith(_CSV_UNITS):
+                units = dict(zip(names, _parse_csv_row(line[len(_CSV_UNITS):])))
+            elif line.startswith(_CSV_DESCRIPTIONS):
+                descriptions = json.loads(line[len(_CSV_DESCRIPTIONS):])
+            elif line.startswith(_CSV_META):
+                meta = json.loads(line[len(_CSV_META):])
+            elif line.strip() and not line.startswith("#"):
+                fields = line.split(",")
+                if len(fields) != len(names):
+                    raise ValueError(f"{path}, line {number}: {len(fields)} values, "
+                                     f"but the header names {len(names)} columns")
+                try:
+                    rows.append([float(x) for x in fields])
+                except ValueError as err:
+                    raise ValueError(f"{path}, line {number}: {err}") from None
+        table = np.array(rows, dtype=float).reshape(len(rows), len(names))
+        return cls(names[0], table[:, 0],
+                   {name: table[:, j] for j, name in enumerate(names) if j > 0},
+                   units=units, descriptions=descriptions, meta=meta)
+
+    # ------------------------------------------------------------------ display
+    def _label(self, name, labels, units):
+        """Axis label ``"description [unit]"`` of `name` in display unit `units[name]`."""
+        text = labels.get(name) or self._descriptions[name] or name
+        unit = units.get(name, self._units[name])
+        return f"{text} [{unit}]" if unit else text
+
+    def _display(self, name, units):
+        """Signal `name` converted to its display unit `units[name]`, if any."""
+        if name not in units:
+            return self._data[name]
+        try:
+            return convert(self._data[name], self._units[name], units[name])
+        except UnitError as err:
+            raise UnitError(f"cannot display signal {name!r} (stored in "
+                            f"{self._units[name]!r}) in {units[name]!r}: {err}") from err
+
+    def plot(self, signals, against=None, units=None, labels=None, axes=None,
+             title=None, **line_kw):
+        """Plot signals against the independent variable (or any other signal).
+
+        Parameters
+        ----------
+        signals : str or sequence of str
+            Signal(s) to plot, one panel each (stacked, sharing the x axis).
+        against : str, optional
+            Signal for the x axis; default the independent variable.
+        units : mapping of str to str, optional
+            Display unit by signal name, converted with `aerotraj.units.convert`, e.g.
+            ``{"x_f": "yd", "z_f": "in", "theta": "deg"}``. Applies to `against` too;
+            names not plotted are ignored, so one mapping can serve several plots.
+        labels : mapping of str to str, optional
+            Axis label text by signal name (default: its description, else its name);
+            the display unit is appended in brackets.
+        axes : matplotlib Axes or sequence of Axes, optional
+            Axes to draw into, one per signal (e.g. to overlay two trajectories);
+            default a new figure.
+        title : str, optional
+            Title of the top panel.
+        **line_kw
+            Passed to ``Axes.plot`` (``color``, ``linestyle``, ...). When ``label`` is
+            given, a legend is drawn on every panel.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure holding the panels (never shown; call ``savefig`` or
+            ``pyplot.show``).
+
+        Raises
+        ------
+        KeyError
+            If a signal, `against`, or a key of `units` or `labels` is not in the
+            trajectory.
+        UnitError
+            If a display unit is unknown or of another dimension than the stored unit.
+        ValueError
+            If `signals` is empty or `axes` does not hold one Axes per signal.
+        """
+        names = [signals] if isinstance(signals, str) else list(signals)
+        if not names:
+            raise ValueError("signals must name at least one signal to plot")
+        against = self._independent if against is None else against
+        units = dict(units or {})
+        labels = dict(labels or {})
+        for name in names:
+            self._check_name(name, "signals")
+        self._check_name(against, "against")
+        for argument, given in (("units", units), ("labels", labels)):
+            for name in given:
+                self._check_name(name, argument)
+
+        if axes is None:
+            import matplotlib.pyplot as plt
+
+            figure, array = plt.subplots(len(names), 1, sharex=True, squeeze=False,
+                                        figsize=(6.4, 1.2 + 1.8 * len(names)),
+                                        layout="constrained")
+            panels = list(array[:, 0])
+            x_labelled = panels[-1:]
+        else:
+            panels = [axes] if hasattr(axes, "plot") else list(np.ravel(axes))
+            if len(panels) != len(names):
+                raise ValueError(f"axes holds {len(panels)} Axes but {len(names)} "
+                                 f"signals are plotted; give one Axes per signal")
+            figure = panels[0].figure
+            x_labelled = panels
+
+        x = self._display(against, units)
+        for ax, name in zip(panels, names):
+            ax.plot(x, self._display(name, units), **line_kw)
+            ax.set_ylabel(self._label(name, labels, units))
+            ax.grid(True)
+            if "label" in line_kw:
+                ax.legend()
+        for ax in x_labelled:
+            ax.set_xlabel(self._label(against, labels, units))
+        if title is not None:
+            panels[0].set_title(title)
+        return figure
+
+    def __repr__(self):
+        grid = self.grid
+        unit = f" {self._units[self._independent]}" if self._units[self._independent] else ""
+        others = [n for n in self._names if n != self._independent]
+        shown = ", ".join(others[:12]) + (f", ... (+{len(others) - 12})" if len(others) > 12 else "")
+        return (f"<Trajectory {self._independent} = {grid[0]:g} .. {grid[-1]:g}{unit}, "
+                f"{grid.size} points, signals: {shown or '(none)'}>")
