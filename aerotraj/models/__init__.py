@@ -1,0 +1,11 @@
+"""Assembled flight models: rigid body with Euler angles (12 states) or a quaternion
+(13 states), the longitudinal plane (6 states), and the projectile of Example 7.3.3."""
+
+from .euler import euler_model
+from .flight import ConstantMass, VariableMass
+from .longitudinal import longitudinal_model
+from .projectile import ARROW_7_3_4, ProjectileCase, projectile_model
+from .quaternion import quaternion_model
+
+__all__ = ["euler_model", "quaternion_model", "longitudinal_model", "projectile_model",
+           "ProjectileCase", "ARROW_7_3_4", "ConstantMass", "VariableMass"]

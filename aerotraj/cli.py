@@ -1,0 +1,47 @@
+"""The ``aerotraj`` console command: one subcommand per runnable problem.
+
+Each subcommand lives in a module of :mod:`aerotraj.apps` exposing
+``add_arguments(parser)`` and ``run(args) -> int``; the scripts in ``problems/`` call
+the same modules, so nothing is written twice. Modules are imported only when their
+subcommand runs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+#: subcommand -> (module in aerotraj.apps, one-line help)
+COMMANDS = {
+    "bow-elevation": ("bow_elevation", "bow elevation to hit a target with the Example 7.3.4 arrow"),
+    "max-range": ("max_range", "launch angle for maximum range over level ground"),
+    "arrow": ("arrow", "reproduce Example 7.3.4: the arrow 100 yd downrange"),
+    "trim": ("trim", "trim an aircraft data file in steady flight"),
+    "linearize": ("linearize", "linearize an aircraft at trim: modes and export"),
+}
+
+
+def build_parser(commands=None) -> argparse.ArgumentParser:
+    """The argument parser with every subcommand (importing each app module)."""
+    parser = argparse.ArgumentParser(prog="aerotraj", description=__doc__.splitlines()[0])
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+    for name in commands or COMMANDS:
+        module, help_ = COMMANDS[name]
+        app = importlib.import_module(f"aerotraj.apps.{module}")
+        p = sub.add_parser(name, help=help_, description=(app.__doc__ or help_).strip().splitlines()[0])
+        app.add_arguments(p)
+        p.set_defaults(_run=app.run)
+    return parser
+
+
+def main(argv=None) -> int:
+    """Entry point of the ``aerotraj`` command."""
+    argv = sys.argv[1:] if argv is None else list(argv)
+    chosen = [a for a in argv[:1] if a in COMMANDS]     # import only the app that runs
+    args = build_parser(chosen or None).parse_args(argv)
+    return int(args._run(args) or 0)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
