@@ -16,11 +16,12 @@ Smoothness
 Temperature and speed of sound have kinks where the lapse rate changes (11, 20, 32, 47,
 51 and 71 km geopotential). Pressure is C1 there (dp/dH = -rho g0 is continuous);
 density rho = p / (R T) is continuous but not C1: its derivative jumps by
-``-rho (L_above - L_below) / T`` at each boundary, 23 % of drho/dh at 11 km. Gradient-based solvers such as Ipopt
-may stall when a trajectory sits on such a kink; ``smooth=True`` replaces the lapse-rate
-step at each boundary by a C-infinity blend (an error-function step of width about
-100 m), which changes T, p and rho by less than 0.03 % and nothing measurable farther
-than 200 m from a boundary; inside the blend, dp/dh = -rho g holds to 0.02 %.
+``-rho (L_above - L_below) / T`` at each boundary, 23 % of drho/dh at 11 km.
+Gradient-based solvers such as Ipopt may stall when a trajectory sits on such a kink;
+``smooth=True`` replaces the lapse-rate step at each boundary by a C-infinity blend (an
+error-function step of width about 100 m), which changes T, p and rho by less than
+0.03 % and nothing measurable farther than 200 m from a boundary; inside the blend,
+dp/dh = -rho g holds to 0.02 %.
 """
 
 from __future__ import annotations
