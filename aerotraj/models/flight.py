@@ -93,8 +93,8 @@ class ConstantMass:
     def properties(self, sym: Mapping[str, ca.SX], longitudinal: bool):
         """``(W, inertia dict, guards)`` from the parameter symbols."""
         inertia = {n: sym.get(n, 0.0) for n in ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")}
-        return sym["W"], inertia, _inertia_guards(inertia, longitudinal, source="parameter") + [
-            _positive("W", sym["W"], "weight"), _positive("g", sym["g"], "gravity")]
+        return sym["W"], inertia, [_positive("W", sym["W"], "weight"), _positive("g", sym["g"], "gravity"),
+                                   *_inertia_guards(inertia, longitudinal, source="parameter")]
 
     def weight_rate(self, state: FlightState):
         """No weight state."""
@@ -140,9 +140,8 @@ class VariableMass:
             raise ModelInputError(f"VariableMass.inertia returned unknown keys {sorted(unknown)}; "
                                   f"use Ixx Iyy Izz Ixy Ixz Iyz")
         inertia = {n: given.get(n, 0.0) for n in ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")}
-        guards = _inertia_guards(inertia, longitudinal, source="state")
-        guards.append(Guard("positive_W", sym["W"], "the weight state 'W' must stay positive"))
-        guards.append(_positive("g", sym["g"], "gravity"))
+        guards = [Guard("positive_W", sym["W"], "the weight state 'W' must stay positive"),
+                  _positive("g", sym["g"], "gravity"), *_inertia_guards(inertia, longitudinal, source="state")]
         return sym["W"], inertia, guards
 
     def weight_rate(self, state: FlightState):
