@@ -29,8 +29,9 @@ from __future__ import annotations
 import math
 from typing import Any, NamedTuple
 
-import casadi
 import numpy as np
+
+from ._backend import CASADI_TYPES, NUMPY, CasadiOps, NumpyOps, dispatch, numeric
 
 __all__ = ["AtmosphereState", "standard_atmosphere", "density"]
 
@@ -84,21 +85,7 @@ class AtmosphereState(NamedTuple):
     a: Any
 
 
-class _Ops(NamedTuple):
-    """Elementary functions for one kind of number (numpy or CasADi)."""
-
-    fmax: Any
-    exp: Any
-    log1p: Any
-    sqrt: Any
-    erf: Any
-
-
-_NUMPY = _Ops(np.maximum, np.exp, np.log1p, np.sqrt, np.vectorize(math.erf, otypes=[float]))
-_CASADI = _Ops(casadi.fmax, casadi.exp, casadi.log1p, casadi.sqrt, casadi.erf)
-
-
-def _ramp(x, ops: _Ops, smooth: bool):
+def _ramp(x, ops: NumpyOps | CasadiOps, smooth: bool):
     """max(x, 0), or its C-infinity version whose slope is (1 + erf(x/sigma))/2 [m]."""
     if not smooth:
         return ops.fmax(x, 0.0)
@@ -106,7 +93,7 @@ def _ramp(x, ops: _Ops, smooth: bool):
     return 0.5 * x * (1.0 + ops.erf(s)) + _BLEND_SIGMA / (2 * math.sqrt(math.pi)) * ops.exp(-s * s)
 
 
-def _si_state(H, ops: _Ops, smooth: bool) -> AtmosphereState:
+def _si_state(H, ops: NumpyOps | CasadiOps, smooth: bool) -> AtmosphereState:
     """T, p, rho, a [SI] at geopotential altitude H [m].
 
     In layer k the altitude climbed is c_k = clip(H - H_k, 0, H_{k+1} - H_k) (the first
@@ -135,10 +122,15 @@ def _check_units(units: str) -> None:
 
 
 def _check_range(h, units: str) -> None:
-    """Raise ValueError if a numeric altitude lies outside [H_MIN, H_MAX] (or is NaN)."""
+    """Raise ValueError if a numeric altitude lies outside [H_MIN, H_MAX] (or is NaN).
+
+    Symbolic (SX/MX) altitudes are not checked.
+    """
+    values = numeric(h)
+    if values is None:
+        return
     scale, name = (1.0, "m") if units == "si" else (FT, "ft")
     lo, hi = H_MIN / scale, H_MAX / scale
-    values = np.asarray(h, dtype=float)
     outside = ~((values >= lo) & (values <= hi))
     if np.any(outside):
         bad = values[outside].flat[0]
@@ -188,19 +180,18 @@ def standard_atmosphere(h, units: str = "si", *, smooth: bool = False) -> Atmosp
     (1.225, 340.29)
     """
     _check_units(units)
-    if not isinstance(h, (casadi.SX, casadi.MX)):
-        _check_range(h, units)
-    casadi_kind = isinstance(h, (casadi.SX, casadi.MX, casadi.DM))
-    if not casadi_kind:
-        h = np.asarray(h, dtype=float)
-    ops = _CASADI if casadi_kind else _NUMPY
+    _check_range(h, units)
+    # One altitude argument: only a CasADi matrix selects CasADi; anything else is
+    # array_like (a list of DM included) and evaluated with numpy.
+    ops = dispatch(h) if isinstance(h, CASADI_TYPES) else NUMPY
+    (h,) = ops.args(h)
 
     h_m = h * FT if units == "english" else h
     state = _si_state(R0 * h_m / (R0 + h_m), ops, smooth)
     if units == "english":
         state = AtmosphereState(T=state.T * RANKINE_PER_KELVIN, p=state.p * (FT**2 / LBF),
                                 rho=state.rho * (FT**3 / SLUG), a=state.a / FT)
-    if not casadi_kind and np.ndim(h) == 0:
+    if not ops.is_casadi and np.ndim(h) == 0:
         state = AtmosphereState(*(float(v) for v in state))
     return state
 

@@ -25,7 +25,7 @@ consistent unit ([ft/s] in the book's examples).
 Argument kinds
 --------------
 Each function takes Python floats, numpy arrays or CasADi ``SX``/``MX``/``DM`` and
-returns the same kind, chosen by :func:`_backend` from the arguments:
+returns the same kind, chosen by ``aerotraj._backend.dispatch`` from the arguments:
 
 * If any argument is a CasADi matrix the result is CasADi, of the "widest" kind among
   the arguments (``MX`` over ``SX`` over ``DM``), so ``body_to_earth(0.1, theta_sx, 0.0)``
@@ -48,8 +48,9 @@ from __future__ import annotations
 
 import math
 
-import casadi as ca
 import numpy as np
+
+from ._backend import CASADI_TYPES, dispatch, is_symbolic, numeric
 
 __all__ = [
     "aero_angles",
@@ -78,122 +79,8 @@ _GIMBAL_TOL = 1e-12
 
 
 # --------------------------------------------------------------------------------------
-# Dispatch: one set of formulas, evaluated with numpy or CasADi
+# Argument checks and helpers (numpy/CasADi dispatch: aerotraj._backend)
 # --------------------------------------------------------------------------------------
-
-_CASADI_TYPES = (ca.SX, ca.MX, ca.DM)
-
-
-def _casadi_kinds(args, found):
-    for a in args:
-        if isinstance(a, _CASADI_TYPES):
-            found.add(type(a))
-        elif isinstance(a, (list, tuple)):
-            _casadi_kinds(a, found)
-    return found
-
-
-class _NumpyOps:
-    """Elementwise numpy versions of the operations the formulas use."""
-
-    sin = staticmethod(np.sin)
-    cos = staticmethod(np.cos)
-    sqrt = staticmethod(np.sqrt)
-    atan2 = staticmethod(np.arctan2)
-    hypot = staticmethod(np.hypot)
-    abs = staticmethod(np.abs)
-    floor = staticmethod(np.floor)
-    ceil = staticmethod(np.ceil)
-    where = staticmethod(np.where)
-
-    @staticmethod
-    def args(*xs):
-        return tuple(np.asarray(x, dtype=float) for x in xs)
-
-    @staticmethod
-    def scalar(x):
-        x = np.asarray(x, dtype=float)
-        return x[()] if x.ndim == 0 else x
-
-    @staticmethod
-    def vec(*entries):
-        parts = np.broadcast_arrays(*[np.asarray(e, dtype=float) for e in entries])
-        return np.stack(parts)
-
-    @staticmethod
-    def mat(rows):
-        flat = [e for row in rows for e in row]
-        parts = np.broadcast_arrays(*[np.asarray(e, dtype=float) for e in flat])
-        return np.stack(parts).reshape((len(rows), len(rows[0])) + parts[0].shape)
-
-
-class _CasadiOps:
-    """CasADi versions; results are converted to one CasADi kind (MX, SX or DM)."""
-
-    sin = staticmethod(ca.sin)
-    cos = staticmethod(ca.cos)
-    sqrt = staticmethod(ca.sqrt)
-    atan2 = staticmethod(ca.atan2)
-    hypot = staticmethod(ca.hypot)
-    abs = staticmethod(ca.fabs)
-    floor = staticmethod(ca.floor)
-    ceil = staticmethod(ca.ceil)
-
-    def __init__(self, kind):
-        self.kind = kind
-
-    @staticmethod
-    def where(cond, a, b):
-        return ca.if_else(cond, a, b)
-
-    @staticmethod
-    def args(*xs):
-        return tuple(ca.DM(x) if isinstance(x, (np.ndarray, list, tuple)) else x for x in xs)
-
-    def scalar(self, x):
-        return x if isinstance(x, self.kind) else self.kind(x)
-
-    def _entry(self, x):
-        if isinstance(x, _CASADI_TYPES) and not x.is_scalar():
-            raise ValueError(
-                "functions returning a matrix or vector need scalar (1×1) CasADi "
-                f"arguments, got a {x.size1()}×{x.size2()} {type(x).__name__}")
-        return x
-
-    def vec(self, *entries):
-        return self.scalar(ca.vertcat(*[self._entry(e) for e in entries]))
-
-    def mat(self, rows):
-        return self.scalar(ca.vertcat(*[ca.horzcat(*[self._entry(e) for e in row])
-                                        for row in rows]))
-
-
-_NUMPY = _NumpyOps()
-
-
-def _backend(*args):
-    """The operations for these arguments: CasADi if any is a CasADi matrix, else numpy.
-
-    The CasADi result kind is the widest among the arguments: MX, then SX, then DM.
-    """
-    kinds = _casadi_kinds(args, set())
-    if not kinds:
-        return _NUMPY
-    for kind in (ca.MX, ca.SX, ca.DM):
-        if kind in kinds:
-            return _CasadiOps(kind)
-    raise AssertionError("unreachable")
-
-
-def _numeric(x):
-    """The values of a numeric argument as an ndarray, or None for SX/MX symbols."""
-    if isinstance(x, (ca.SX, ca.MX)):
-        return None
-    if isinstance(x, ca.DM):
-        arr = np.array(x, dtype=float)
-        return arr.reshape(()) if x.is_scalar() else arr.reshape(-1) if x.is_vector() else arr
-    return np.asarray(x, dtype=float)
-
 
 def _sideslip(sideslip):
     if not isinstance(sideslip, str) or sideslip not in _SIDESLIP_OPTIONS:
@@ -203,13 +90,13 @@ def _sideslip(sideslip):
 
 
 def _check_speed(V):
-    values = _numeric(V)
+    values = numeric(V)
     if values is not None and np.any(values < 0):
         raise ValueError(f"V must be a non-negative airspeed, got {values.min()!r}")
 
 
 def _check_beta_e(beta_e, name):
-    values = _numeric(beta_e)
+    values = numeric(beta_e)
     if values is not None and np.any(np.abs(values) > math.pi / 2):
         bad = values.flat[np.argmax(np.abs(values))]
         raise ValueError(
@@ -218,7 +105,7 @@ def _check_beta_e(beta_e, name):
 
 
 def _check_analytic_pair(alpha, beta_a, name_alpha, name_beta):
-    a, b = _numeric(alpha), _numeric(beta_a)
+    a, b = numeric(alpha), numeric(beta_a)
     if a is None or b is None:
         return
     product = np.cos(a) * np.cos(b)
@@ -232,13 +119,13 @@ def _check_analytic_pair(alpha, beta_a, name_alpha, name_beta):
 
 def _quaternion_parts(e):
     """The components (e0, ex, ey, ez) of a quaternion argument, checking its size."""
-    if isinstance(e, _CASADI_TYPES):
+    if isinstance(e, CASADI_TYPES):
         if e.numel() != 4 or not (e.size1() == 1 or e.size2() == 1):
             raise ValueError(
                 "e must be a quaternion with 4 elements (e0, ex, ey, ez), got a "
                 f"{e.size1()}×{e.size2()} {type(e).__name__}")
         return [e[i] for i in range(4)]
-    if isinstance(e, (list, tuple)) and _casadi_kinds(e, set()):
+    if isinstance(e, (list, tuple)) and is_symbolic(e):
         if len(e) != 4:
             raise ValueError(
                 "e must be a quaternion with 4 elements (e0, ex, ey, ez), "
@@ -293,7 +180,7 @@ def aero_angles(u, v, w, sideslip="analytic"):
         β_a [rad] in (-π, π] (|β_a| > π/2 when u < 0), or β_e [rad] in [-π/2, π/2].
     """
     kind = _sideslip(sideslip)
-    ops = _backend(u, v, w)
+    ops = dispatch(u, v, w)
     u, v, w = ops.args(u, v, w)
     V = ops.sqrt(u * u + v * v + w * w)
     alpha = ops.atan2(w, u)
@@ -358,7 +245,7 @@ def body_velocity(V, alpha, beta, sideslip="analytic"):
         _check_beta_e(beta, "beta")
     else:
         _check_analytic_pair(alpha, beta, "alpha", "beta")
-    ops = _backend(V, alpha, beta)
+    ops = dispatch(V, alpha, beta)
     V, alpha, beta = ops.args(V, alpha, beta)
     ca_, sa = ops.cos(alpha), ops.sin(alpha)
     cb, sb = ops.cos(beta), ops.sin(beta)
@@ -397,7 +284,7 @@ def sideslip_analytic(beta_e, alpha):
         If a numeric |beta_e| > π/2.
     """
     _check_beta_e(beta_e, "beta_e")
-    ops = _backend(beta_e, alpha)
+    ops = dispatch(beta_e, alpha)
     beta_e, alpha = ops.args(beta_e, alpha)
     return ops.scalar(ops.atan2(ops.sin(beta_e), ops.cos(alpha) * ops.cos(beta_e)))
 
@@ -429,7 +316,7 @@ def sideslip_experimental(beta_a, alpha):
         :func:`body_velocity`).
     """
     _check_analytic_pair(alpha, beta_a, "alpha", "beta_a")
-    ops = _backend(beta_a, alpha)
+    ops = dispatch(beta_a, alpha)
     beta_a, alpha = ops.args(beta_a, alpha)
     return ops.scalar(ops.atan2(ops.abs(ops.cos(alpha)) * ops.sin(beta_a),
                                 ops.abs(ops.cos(beta_a))))
@@ -463,7 +350,7 @@ def sideslip_derivative_analytic(dC_dbeta_e, alpha, beta_a):
     The factor is dβ_e/dβ_a at constant α; it is 0/0 only at the degenerate point
     |α| = |β_a| = 90°.
     """
-    ops = _backend(dC_dbeta_e, alpha, beta_a)
+    ops = dispatch(dC_dbeta_e, alpha, beta_a)
     dC_dbeta_e, alpha, beta_a = ops.args(dC_dbeta_e, alpha, beta_a)
     ca_, cb, sb = ops.cos(alpha), ops.cos(beta_a), ops.sin(beta_a)
     return ops.scalar(ca_ / (cb * cb + ca_ * ca_ * sb * sb) * dC_dbeta_e)
@@ -496,7 +383,7 @@ def sideslip_derivative_experimental(dC_dbeta_a, alpha, beta_e):
     The factor is dβ_a/dβ_e at constant α; it is singular at α = ±90°, β_e = 0,
     where β_a jumps from -90° to +90°.
     """
-    ops = _backend(dC_dbeta_a, alpha, beta_e)
+    ops = dispatch(dC_dbeta_a, alpha, beta_e)
     dC_dbeta_a, alpha, beta_e = ops.args(dC_dbeta_a, alpha, beta_e)
     ca_, cb, sb = ops.cos(alpha), ops.cos(beta_e), ops.sin(beta_e)
     return ops.scalar(ca_ / (sb * sb + ca_ * ca_ * cb * cb) * dC_dbeta_a)
@@ -539,7 +426,7 @@ def body_to_earth(phi, theta, psi):
     R_be : numpy.ndarray or casadi matrix
         3×3 (numpy: shape (3, 3) + broadcast shape of the inputs).
     """
-    ops = _backend(phi, theta, psi)
+    ops = dispatch(phi, theta, psi)
     phi, theta, psi = ops.args(phi, theta, psi)
     return ops.mat(_euler_dcm_entries(ops, phi, theta, psi))
 
@@ -560,7 +447,7 @@ def earth_to_body(phi, theta, psi):
     R_eb : numpy.ndarray or casadi matrix
         3×3 (numpy: shape (3, 3) + broadcast shape of the inputs).
     """
-    ops = _backend(phi, theta, psi)
+    ops = dispatch(phi, theta, psi)
     phi, theta, psi = ops.args(phi, theta, psi)
     m = _euler_dcm_entries(ops, phi, theta, psi)
     return ops.mat([[m[j][i] for j in range(3)] for i in range(3)])
@@ -581,7 +468,7 @@ def gravity_body(W, phi, theta):
     W_b : numpy.ndarray or casadi matrix
         (W_x, W_y, W_z) [unit of W]: shape (3,) (+ input shape) or a 3×1 column.
     """
-    ops = _backend(W, phi, theta)
+    ops = dispatch(W, phi, theta)
     W, phi, theta = ops.args(W, phi, theta)
     ct = ops.cos(theta)
     return ops.vec(-W * ops.sin(theta), W * ops.sin(phi) * ct, W * ops.cos(phi) * ct)
@@ -615,7 +502,7 @@ def euler_rates(phi, theta, p, q, r):
     Singular at θ = ±90° (gimbal lock, C_θ = 0): φ̇ and ψ̇ grow without bound as θ
     approaches ±90° and are not clipped. Use :func:`quaternion_rates` there.
     """
-    ops = _backend(phi, theta, p, q, r)
+    ops = dispatch(phi, theta, p, q, r)
     phi, theta, p, q, r = ops.args(phi, theta, p, q, r)
     cf, sf = ops.cos(phi), ops.sin(phi)
     ct, st = ops.cos(theta), ops.sin(theta)
@@ -646,7 +533,7 @@ def body_rates(phi, theta, phi_dot, theta_dot, psi_dot):
     p, q, r : same kind as the inputs
         Body-axis roll, pitch and yaw rates [rad/s].
     """
-    ops = _backend(phi, theta, phi_dot, theta_dot, psi_dot)
+    ops = dispatch(phi, theta, phi_dot, theta_dot, psi_dot)
     phi, theta, phi_dot, theta_dot, psi_dot = ops.args(phi, theta, phi_dot, theta_dot,
                                                        psi_dot)
     cf, sf = ops.cos(phi), ops.sin(phi)
@@ -685,7 +572,7 @@ def euler_to_quaternion(phi, theta, psi):
     e : numpy.ndarray or casadi matrix
         Unit quaternion (e0, ex, ey, ez) [-]: shape (4,) (+ input shape) or 4×1.
     """
-    ops = _backend(phi, theta, psi)
+    ops = dispatch(phi, theta, psi)
     phi, theta, psi = ops.args(phi, theta, psi)
     cf, sf = ops.cos(phi / 2), ops.sin(phi / 2)
     ct, st = ops.cos(theta / 2), ops.sin(theta / 2)
@@ -742,7 +629,7 @@ def quaternion_to_euler(e):
     undefined.
     """
     e0, ex, ey, ez = _quaternion_parts(e)
-    ops = _backend(e0, ex, ey, ez)
+    ops = dispatch(e0, ex, ey, ez)
     e0, ex, ey, ez = ops.args(e0, ex, ey, ez)
     m_plus = ops.hypot(e0 + ey, ez - ex)   # |e| (C_b + S_b), zero at θ = −90°
     m_minus = ops.hypot(e0 - ey, ez + ex)  # |e| (C_b − S_b), zero at θ = +90°
@@ -788,7 +675,7 @@ def quaternion_to_body_to_earth(e):
         If `e` does not have 4 elements.
     """
     e0, ex, ey, ez = _quaternion_parts(e)
-    ops = _backend(e0, ex, ey, ez)
+    ops = dispatch(e0, ex, ey, ez)
     e0, ex, ey, ez = ops.args(e0, ex, ey, ez)
     return ops.mat([
         [e0 * e0 + ex * ex - ey * ey - ez * ez, 2 * (ex * ey - e0 * ez),
@@ -832,7 +719,7 @@ def quaternion_rates(e, p, q, r):
         If `e` does not have 4 elements.
     """
     e0, ex, ey, ez = _quaternion_parts(e)
-    ops = _backend(e0, ex, ey, ez, p, q, r)
+    ops = dispatch(e0, ex, ey, ez, p, q, r)
     e0, ex, ey, ez, p, q, r = ops.args(e0, ex, ey, ez, p, q, r)
     return ops.vec(0.5 * (-p * ex - q * ey - r * ez),
                    0.5 * (p * e0 + r * ey - q * ez),
@@ -860,10 +747,10 @@ def quaternion_normalize(e):
         If `e` does not have 4 elements or a numeric `e` is zero.
     """
     parts = _quaternion_parts(e)
-    ops = _backend(*parts)
+    ops = dispatch(*parts)
     e0, ex, ey, ez = ops.args(*parts)
     norm = ops.sqrt(e0 * e0 + ex * ex + ey * ey + ez * ez)
-    values = _numeric(norm)
+    values = numeric(norm)
     if values is not None and np.any(values == 0):
         raise ValueError("e must be a nonzero quaternion to normalize, got norm 0")
     return ops.vec(e0 / norm, ex / norm, ey / norm, ez / norm)

@@ -19,7 +19,7 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from ._backend import is_symbolic, namespace
+from ._backend import dispatch
 
 __all__ = [
     "inertia_tensor",
@@ -46,12 +46,10 @@ def inertia_tensor(Ixx, Iyy, Izz, Ixy=0.0, Ixz=0.0, Iyz=0.0):
     numpy.ndarray or casadi.SX
         3×3 tensor; numeric input is checked with :func:`check_inertia`.
     """
-    args = (Ixx, Iyy, Izz, Ixy, Ixz, Iyz)
-    if is_symbolic(*args):
-        return ca.vertcat(ca.horzcat(Ixx, -Ixy, -Ixz), ca.horzcat(-Ixy, Iyy, -Iyz),
-                          ca.horzcat(-Ixz, -Iyz, Izz))
-    tensor = np.array([[Ixx, -Ixy, -Ixz], [-Ixy, Iyy, -Iyz], [-Ixz, -Iyz, Izz]], dtype=float)
-    check_inertia(tensor)
+    ops = dispatch(Ixx, Iyy, Izz, Ixy, Ixz, Iyz)
+    tensor = ops.mat([[Ixx, -Ixy, -Ixz], [-Ixy, Iyy, -Iyz], [-Ixz, -Iyz, Izz]])
+    if not ops.is_casadi:
+        check_inertia(tensor)
     return tensor
 
 
@@ -82,8 +80,13 @@ def check_inertia(tensor, name: str = "inertia") -> None:
                          f"check the products of inertia, e.g. Ixx*Izz - Ixz**2 must be positive")
 
 
-def _cross(ns, a, b):
-    return ns.vertcat(a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+def _vec3(ops, a):
+    """A 3-vector argument (sequence, array or CasADi column) as one vector of `ops`."""
+    return ops.vertcat(a[0], a[1], a[2])
+
+
+def _cross(ops, a, b):
+    return ops.vertcat(a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
 def translational_acceleration(F, W_b, m, v_b, omega_b):
@@ -107,9 +110,9 @@ def translational_acceleration(F, W_b, m, v_b, omega_b):
     3-vector
         (u̇, v̇, ẇ) [ft/s² or m/s²], of the same kind as the inputs.
     """
-    ns = namespace(F, W_b, m, v_b, omega_b)
-    F, W_b, v_b, omega_b = (ns.vertcat(*[a[i] for i in range(3)]) for a in (F, W_b, v_b, omega_b))
-    return (F + W_b) / m - _cross(ns, omega_b, v_b)
+    ops = dispatch(F, W_b, m, v_b, omega_b)
+    F, W_b, v_b, omega_b = (_vec3(ops, a) for a in (F, W_b, v_b, omega_b))
+    return (F + W_b) / m - _cross(ops, omega_b, v_b)
 
 
 def rotational_acceleration(M, inertia, omega_b):
@@ -129,13 +132,13 @@ def rotational_acceleration(M, inertia, omega_b):
     3-vector
         (ṗ, q̇, ṙ) [rad/s²].
     """
-    ns = namespace(M, inertia, omega_b)
-    M, omega_b = (ns.vertcat(*[a[i] for i in range(3)]) for a in (M, omega_b))
-    if ns is ca:
+    ops = dispatch(M, inertia, omega_b)
+    M, omega_b = (_vec3(ops, a) for a in (M, omega_b))
+    if ops.is_casadi:
         return ca.solve(ca.SX(inertia) if not isinstance(inertia, ca.MX) else inertia,
-                        M - _cross(ns, omega_b, ca.mtimes(inertia, omega_b)))
+                        M - _cross(ops, omega_b, ca.mtimes(inertia, omega_b)))
     inertia = np.asarray(inertia, dtype=float)
-    return np.linalg.solve(inertia, M - _cross(ns, omega_b, inertia @ omega_b))
+    return np.linalg.solve(inertia, M - _cross(ops, omega_b, inertia @ omega_b))
 
 
 def symmetric_accelerations(F, W_b, m, v_b, omega_b, Ixx, Iyy, Izz, Ixz, M):
@@ -162,13 +165,13 @@ def symmetric_accelerations(F, W_b, m, v_b, omega_b, Ixx, Iyy, Izz, Ixz, M):
     (vdot, omegadot) : pair of 3-vectors
         (u̇, v̇, ẇ) [ft/s²] and (ṗ, q̇, ṙ) [rad/s²].
     """
-    ns = namespace(F, W_b, m, v_b, omega_b, Ixx, Iyy, Izz, Ixz, M)
+    ops = dispatch(F, W_b, m, v_b, omega_b, Ixx, Iyy, Izz, Ixz, M)
     p, q, r = omega_b[0], omega_b[1], omega_b[2]
     A = M[0] + (Iyy - Izz) * q * r + Ixz * p * q
     B = M[1] + (Izz - Ixx) * p * r + Ixz * (r**2 - p**2)
     C = M[2] + (Ixx - Iyy) * p * q - Ixz * q * r
     det = Ixx * Izz - Ixz**2
-    omegadot = ns.vertcat((Izz * A + Ixz * C) / det, B / Iyy, (Ixz * A + Ixx * C) / det)
+    omegadot = ops.vertcat((Izz * A + Ixz * C) / det, B / Iyy, (Ixz * A + Ixx * C) / det)
     return translational_acceleration(F, W_b, m, v_b, omega_b), omegadot
 
 
