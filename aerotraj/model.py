@@ -300,11 +300,19 @@ class Model:
         self._check_parameter_guards(vec)
         return vec
 
+    @cached_property
+    def _parameter_guards(self) -> tuple[tuple[Guard, ...], ca.Function]:
+        """The guards that depend on the parameters only, and one Function evaluating them."""
+        others = ca.vertcat(self.x, self.u, self.s)
+        guards = tuple(g for g in self.guards if not ca.depends_on(g.expr, others))
+        expr = ca.vertcat(*[g.expr for g in guards]) if guards else ca.SX(0, 1)
+        return guards, ca.Function("parameter_guards", [self.p], [expr])
+
     def _check_parameter_guards(self, p: np.ndarray) -> None:
-        for g in self.guards:
-            if ca.depends_on(g.expr, ca.vertcat(self.x, self.u, self.s)):
-                continue
-            val = float(ca.Function("g", [self.p], [g.expr])(p))
+        guards, fn = self._parameter_guards
+        if not guards:
+            return
+        for g, val in zip(guards, np.asarray(fn(p)).reshape(-1)):
             if not val > 0:
                 raise ModelInputError(g.message)
 
