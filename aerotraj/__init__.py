@@ -3,3 +3,5 @@ as symbolic CasADi models, reused for simulation, trajectory optimisation, trim 
 linearization."""
 
 __version__ = "0.1.0"
+
+from .linearize import LinearModel, linearize  # noqa: E402
