@@ -43,7 +43,6 @@ import json
 import math
 import types
 from collections.abc import Mapping
-from importlib import resources
 from pathlib import Path
 
 __all__ = [
@@ -332,8 +331,10 @@ def _parse(text: str, origin: str) -> AircraftData:
     return AircraftData.from_dict(data, origin=origin)
 
 
-def _builtin_dir():
-    return resources.files("aerotraj").joinpath("data")
+def _builtin_dir() -> Path:
+    # Beside the package, not importlib.resources: setuptools' editable installs make
+    # ``aerotraj`` a namespace-like package whose resource reader fails from scripts.
+    return Path(__file__).resolve().parent.parent / "data"
 
 
 def builtin_aircraft() -> tuple[str, ...]:

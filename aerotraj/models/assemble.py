@@ -69,7 +69,8 @@ def assemble(name: str, layout: Layout, forces: ForceModel, mass, units: str = "
     parameters = (*mass.parameters(lon), *wind, *forces.parameters)
     states = (*layout.states, *mass.states(lon))
 
-    states, parameters = ([in_unit_system(v, units) for v in vs] for vs in (states, parameters))
+    states, parameters, controls = ([in_unit_system(v, units) for v in vs]
+                                    for vs in (states, parameters, forces.controls))
 
     def build(sym):
         x = {v.name: sym[v.name] for v in states}
@@ -113,16 +114,15 @@ def assemble(name: str, layout: Layout, forces: ForceModel, mass, units: str = "
         # outputs of the force model may contain the placeholders: evaluate them at the solution
         solved_all = ca.vertcat(*[rates[n] if n in rates else ca.SX(0) for n in ACCELERATIONS])
         extra = forces.outputs(state)
-        extra = [(v, ca.substitute(e, placeholders, ca.vertcat(*[solved_all[i] for i in carried])))
-                 for v, e in extra]
+        at_solution = ca.vertcat(*[solved_all[i] for i in carried])
+        extra = [(in_unit_system(v, units), ca.substitute(e, placeholders, at_solution)) for v, e in extra]
         guards = [*mass_guards, *layout.guards(sym), *forces.guards(state)]
-        guards = [Guard(g.name, ca.substitute(g.expr, placeholders,
-                                              ca.vertcat(*[solved_all[i] for i in carried])), g.message)
+        guards = [Guard(g.name, ca.substitute(g.expr, placeholders, at_solution), g.message)
                   for g in guards]
         outputs = [(in_unit_system(v, units), e) for v, e in outputs]
         return rates, outputs + extra, guards
 
-    return make_model(name, states=states, controls=forces.controls, parameters=parameters,
+    return make_model(name, states=states, controls=controls, parameters=parameters,
                       independent=TIME, build=build)
 
 
