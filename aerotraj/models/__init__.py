@@ -1,6 +1,8 @@
 """Assembled flight models: rigid body with Euler angles (12 states) or a quaternion
-(13 states), the longitudinal plane (6 states), and the projectile of Example 7.3.3."""
+(13 states), the longitudinal plane (6 states), the projectile of Example 7.3.3, and the
+aircraft of a stability-derivative data file."""
 
+from .aircraft import AircraftModel, aircraft_model
 from .euler import euler_model
 from .flight import ConstantMass, VariableMass
 from .longitudinal import longitudinal_model
@@ -8,4 +10,5 @@ from .projectile import ARROW_7_3_4, ProjectileCase, projectile_model
 from .quaternion import quaternion_model
 
 __all__ = ["euler_model", "quaternion_model", "longitudinal_model", "projectile_model",
-           "ProjectileCase", "ARROW_7_3_4", "ConstantMass", "VariableMass"]
+           "ProjectileCase", "ARROW_7_3_4", "ConstantMass", "VariableMass", "aircraft_model",
+           "AircraftModel"]

@@ -1,0 +1,102 @@
+"""The rigid-body aircraft: a data file's stability-derivative model on the 6-DOF body.
+
+:func:`aircraft_model` assembles :class:`~aerotraj.aero.stability.StabilityDerivatives`
+with the file's weight and inertia (:class:`~aerotraj.models.flight.ConstantMass`) into
+the 12-state Euler-angle model (7.2.20 + 7.3.14 + 7.3.18) or the 13-state quaternion
+model. The α̇ (downwash-lag, 7.5.5) terms make the equations linear-implicit in u̇ and
+ẇ; the assembly solves them exactly (no term is dropped).
+
+The result is an :class:`AircraftModel`: an ordinary :class:`~aerotraj.model.Model`
+that also carries the :class:`~aerotraj.aero.aircraft_data.AircraftData` it came from,
+so consumers find the file's limits and reference flight (``model.data.limits``,
+``model.data.V``) without being told twice. Transformations (``fix``,
+``with_independent``, ...) keep it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..aero.aircraft_data import AircraftData, load_aircraft
+from ..aero.stability import DENSITY_MODES, StabilityDerivatives
+from ..model import Model
+from .euler import euler_model
+from .flight import ConstantMass
+from .quaternion import quaternion_model
+
+__all__ = ["AircraftModel", "aircraft_model", "ATTITUDES"]
+
+#: Attitude representations: Euler angles (12 states) or a quaternion (13 states).
+ATTITUDES = {"euler": euler_model, "quaternion": quaternion_model}
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class AircraftModel(Model):
+    """A :class:`~aerotraj.model.Model` built from an aircraft data file.
+
+    Parameters
+    ----------
+    data : AircraftData
+        The file the model was built from (limits, reference flight, geometry).
+    attitude : {"euler", "quaternion"}
+        How attitude is carried.
+    density : {"constant", "atmosphere"}
+        Density parameter ``rho`` or US 1976 at h = −z_f.
+
+    Other parameters are those of :class:`~aerotraj.model.Model`.
+    """
+
+    data: AircraftData | None = None
+    attitude: str = "euler"
+    density: str = "constant"
+
+
+def aircraft_model(data: AircraftData | str | Path, attitude: str = "euler",
+                   density: str = "constant", name: str | None = None) -> AircraftModel:
+    """The rigid-body model of an aircraft data file.
+
+    Parameters
+    ----------
+    data : AircraftData, str or pathlib.Path
+        Checked data (:func:`~aerotraj.aero.aircraft_data.load_aircraft`), a built-in
+        name (``"navion"``) or the path of a data file.
+    attitude : {"euler", "quaternion"}
+        ``"euler"``: states ``u v w p q r x_f y_f z_f phi theta psi`` (7.3.19);
+        ``"quaternion"``: ``u v w p q r x_f y_f z_f e0 ex ey ez``.
+    density : {"constant", "atmosphere"}
+        ``"constant"``: parameter ``rho`` (default the file's ``reference.rho``);
+        ``"atmosphere"``: US Standard Atmosphere 1976 at the geometric altitude
+        ``h = −z_f`` (the file's ``reference.h`` is not used by the model).
+    name : str, optional
+        Model name (default: the airplane's name and the attitude).
+
+    Returns
+    -------
+    AircraftModel
+        Controls ``de, da, dr`` [rad] and ``T`` [lbf or N]; parameters W, g, Ixx, Iyy,
+        Izz, Ixz (defaults from the file), wind V_wx V_wy V_wz (0) and, with constant
+        density, ``rho``; outputs V, alpha, beta, h, gamma (+ phi, theta, psi for the
+        quaternion), CL, CD, Cm, CY, Cl, Cn, qbar, T_x, n (+ rho with the atmosphere).
+        Units are the file's (``english`` or ``si``).
+
+    Examples
+    --------
+    >>> model = aircraft_model("navion")                 # doctest: +SKIP
+    >>> model.control_names                              # doctest: +SKIP
+    ('de', 'da', 'dr', 'T')
+    """
+    if not isinstance(data, AircraftData):
+        data = load_aircraft(data)
+    if attitude not in ATTITUDES:
+        raise ValueError(f"attitude must be one of {', '.join(map(repr, ATTITUDES))}, "
+                         f"got attitude={attitude!r}")
+    if density not in DENSITY_MODES:
+        raise ValueError(f"density must be one of {', '.join(map(repr, DENSITY_MODES))}, "
+                         f"got density={density!r}")
+    mass = ConstantMass(W=data.W, Ixx=data.Ixx, Iyy=data.Iyy, Izz=data.Izz, Ixz=data.Ixz, g=data.g)
+    model = ATTITUDES[attitude](StabilityDerivatives(data, density), mass,
+                                name=name or f"{data.name} ({attitude}, {density} density)",
+                                units=data.units)
+    return AircraftModel(**{k: getattr(model, k) for k in Model.__dataclass_fields__},
+                         data=data, attitude=attitude, density=density)
