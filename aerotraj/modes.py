@@ -228,7 +228,11 @@ def modal_analysis(A, state_names: Sequence[str], *, x0=None, signals: Mapping[s
     neutral, rest = _split_neutral(A)
     modes = [_neutral_mode(A, names, k, rows, speed, independent_unit) for k in neutral]
     if rest:
-        lam, vec = np.linalg.eig(A[np.ix_(rest, rest)])
+        A_rr = A[np.ix_(rest, rest)]
+        lam, vec = np.linalg.eig(A_rr)
+        zero = [j for j in range(len(lam)) if abs(lam[j]) <= scale_tol]
+        if len(zero) > 1:
+            vec[:, zero] = _null_basis(A_rr, vec[:, zero], _radial(names, x0, rest), scale_tol)
         for j in range(len(lam)):
             if lam[j].imag < -scale_tol:          # the conjugate of a pair already taken
                 continue
@@ -240,6 +244,37 @@ def modal_analysis(A, state_names: Sequence[str], *, x0=None, signals: Mapping[s
                 full = full.real if np.abs(full.imag).max() <= 1e-12 * np.abs(full).max() else full
             modes.append(_make_mode(A, ev, full, names, x0, rows, speed, scale_tol, independent_unit))
     return _ordered(_unique_names(modes))
+
+
+def _null_basis(A: np.ndarray, vectors: np.ndarray, radial: np.ndarray | None, tol: float) -> np.ndarray:
+    """An orthonormal basis of the null space of ``A`` for its repeated zero eigenvalues.
+
+    ``eig`` returns an arbitrary (and, if the eigenvalue is defective, nearly parallel)
+    basis of a repeated eigenvalue's eigenspace. When the null space has dimension ``m``
+    the singular vectors give a proper basis; the quaternion's radial direction, if in
+    it, is taken as its first vector so that the constraint mode is not mixed with the
+    heading. A defective zero eigenvalue keeps the vectors of ``eig`` (``vectors``).
+    """
+    m = vectors.shape[1]
+    _, sv, vt = np.linalg.svd(A)
+    if sv[-m:].max() > tol:
+        return vectors
+    basis = vt[-m:].T
+    if radial is not None and np.linalg.norm(basis.T @ radial) > 1 - 1e-9:
+        rest = basis - np.outer(radial, radial @ basis)
+        u, _, _ = np.linalg.svd(rest, full_matrices=False)
+        basis = np.column_stack([radial, u[:, :m - 1]])
+    return basis.astype(complex)
+
+
+def _radial(names, x0, rest) -> np.ndarray | None:
+    """The unit operating quaternion as a vector over the states ``rest`` (None without one)."""
+    if not all(e in names for e in QUATERNION_STATES):
+        return None
+    r = np.zeros(len(names))
+    idx = [names.index(e) for e in QUATERNION_STATES]
+    r[idx] = x0[idx] / (np.linalg.norm(x0[idx]) or 1.0)
+    return r[rest] if np.linalg.norm(r[rest]) > 0.999 else None
 
 
 def _split_neutral(A: np.ndarray) -> tuple[list[int], list[int]]:
