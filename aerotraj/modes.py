@@ -13,7 +13,7 @@ phugoid             slow oscillatory             Δu and θ; little α
 roll                fast real                    p and φ; little ψ
 spiral              slow real                    φ and ψ (heading)
 Dutch roll          oscillatory                  β (Δv/V), r and φ
-height              slow real (varying density)  z_f with Δu and θ
+height              slow real or zero (1)        z_f with Δu
 position x_f, ...   zero                         one position state
 heading             zero                         ψ
 quaternion norm     −2k (or 0)                   the operating quaternion itself
@@ -32,8 +32,16 @@ split off exactly before the eigenvalue problem is solved: each adds a zero eige
 whose mode shape is that state alone. For ψ this is a *generalised* eigenvector: a
 heading change makes the track drift sideways (Δẏ_f = V Δψ), so the zero eigenvalue
 of heading and cross-track position is defective (a Jordan chain);
-:attr:`Mode.generalized` says so. With density from the atmosphere z_f is not neutral:
-it couples into the longitudinal dynamics as the slow real *height* mode.
+:attr:`Mode.generalized` says so.
+
+(1) With density from the atmosphere z_f is not split off: it couples into the
+longitudinal dynamics, and the root this coupling adds (the one left over when the
+eigenvalues without the z_f row and column are matched to those with it) is the
+*height* mode, slow and real. With thrust independent of speed and density and
+coefficients independent of speed (``navion.json``), level flight at the same dynamic
+pressure is a trim at every height, so the height mode is then exactly neutral; its
+shape still carries the speed change (Δu/V = −Δρ/(2ρ)), which tells it from the pure
+position shift ``"position z_f"`` of constant density.
 
 Quaternion models carry four attitude states for three rotations; the redundant
 direction (the operating quaternion itself, a change of its norm) is reported as the
@@ -46,7 +54,7 @@ through the Jacobian of the model's Euler-angle outputs.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Mapping, Sequence
 
 import numpy as np
@@ -227,44 +235,85 @@ def modal_analysis(A, state_names: Sequence[str], *, x0=None, signals: Mapping[s
 
     neutral, rest = _split_neutral(A)
     modes = [_neutral_mode(A, names, k, rows, speed, independent_unit) for k in neutral]
-    if rest:
-        A_rr = A[np.ix_(rest, rest)]
-        lam, vec = np.linalg.eig(A_rr)
-        zero = [j for j in range(len(lam)) if abs(lam[j]) <= scale_tol]
-        if len(zero) > 1:
-            vec[:, zero] = _null_basis(A_rr, vec[:, zero], _radial(names, x0, rest), scale_tol)
-        for j in range(len(lam)):
-            if lam[j].imag < -scale_tol:          # the conjugate of a pair already taken
-                continue
-            real = abs(lam[j].imag) <= scale_tol
-            ev = complex(lam[j].real, 0.0) if real else complex(lam[j])
-            ev = 0j if abs(ev) <= scale_tol else ev
-            full = _extend(A, rest, neutral, ev, vec[:, j])
-            if real:
-                full = full.real if np.abs(full.imag).max() <= 1e-12 * np.abs(full).max() else full
-            modes.append(_make_mode(A, ev, full, names, x0, rows, speed, scale_tol, independent_unit))
+    if not rest:
+        return _ordered(_unique_names(modes))
+    A_rr = A[np.ix_(rest, rest)]
+    lam, vec = np.linalg.eig(A_rr)
+    zero = [j for j in range(len(lam)) if abs(lam[j]) <= scale_tol]
+    if len(zero) > 1:
+        signal_matrix = np.array([row[rest] * _signal_scale(k, 0j, speed) for k, row in rows.items()])
+        vec[:, zero] = _null_basis(A_rr, vec[:, zero], _radial(names, x0, rest), signal_matrix, scale_tol)
+    height = _height_root(A_rr, [names[k] for k in rest], lam, scale_tol)
+    for j in range(len(lam)):
+        if lam[j].imag < -scale_tol:          # the conjugate of a pair already taken
+            continue
+        real = abs(lam[j].imag) <= scale_tol
+        ev = complex(lam[j].real, 0.0) if real else complex(lam[j])
+        ev = 0j if abs(ev) <= scale_tol else ev
+        full = _extend(A, rest, neutral, ev, vec[:, j])
+        if real:
+            full = full.real if np.abs(full.imag).max() <= 1e-12 * np.abs(full).max() else full
+        mode = _make_mode(A, ev, full, names, x0, rows, speed, scale_tol, independent_unit)
+        if j == height and mode.kind == "aperiodic":
+            mode = replace(mode, name="height")
+        modes.append(mode)
     return _ordered(_unique_names(modes))
 
 
-def _null_basis(A: np.ndarray, vectors: np.ndarray, radial: np.ndarray | None, tol: float) -> np.ndarray:
-    """An orthonormal basis of the null space of ``A`` for its repeated zero eigenvalues.
+def _height_root(A: np.ndarray, names: list[str], lam: np.ndarray, tol: float) -> int | None:
+    """Index of the eigenvalue that the coupling of z_f (density varying with height) adds.
+
+    The eigenvalues of ``A`` without the z_f row and column are matched to the nearest
+    ones of ``A``; the one left over is the height mode. ``None`` if z_f is not coupled
+    or the root left over is zero (a neutral height mode is named by its shape).
+    """
+    if "z_f" not in names:
+        return None
+    keep = [i for i, n in enumerate(names) if n != "z_f"]
+    left = list(range(len(lam)))
+    for mu in np.linalg.eigvals(A[np.ix_(keep, keep)]):
+        left.remove(min(left, key=lambda j: abs(lam[j] - mu)))
+    (j,) = left
+    return j if abs(lam[j]) > tol else None
+
+
+def _null_basis(A: np.ndarray, vectors: np.ndarray, radial: np.ndarray | None, signals: np.ndarray,
+                tol: float) -> np.ndarray:
+    """A basis of the null space of ``A`` for its repeated zero eigenvalues, one mode per vector.
 
     ``eig`` returns an arbitrary (and, if the eigenvalue is defective, nearly parallel)
-    basis of a repeated eigenvalue's eigenspace. When the null space has dimension ``m``
-    the singular vectors give a proper basis; the quaternion's radial direction, if in
-    it, is taken as its first vector so that the constraint mode is not mixed with the
-    heading. A defective zero eigenvalue keeps the vectors of ``eig`` (``vectors``).
+    basis of a repeated eigenvalue's eigenspace. When the null space has the full
+    dimension the singular vectors span it; the quaternion's radial direction, if in it,
+    becomes the first vector (the constraint mode), and the others are combined so that
+    each is 1 in a signal of its own and 0 in the other vectors' signals (Gauss–Jordan
+    elimination on their content in ``signals``, rows ∂signal/∂x): heading and a neutral
+    height mode come out separately. A defective zero eigenvalue keeps ``vectors``.
     """
     m = vectors.shape[1]
     _, sv, vt = np.linalg.svd(A)
     if sv[-m:].max() > tol:
         return vectors
-    basis = vt[-m:].T
+    basis, first = vt[-m:].T, []
     if radial is not None and np.linalg.norm(basis.T @ radial) > 1 - 1e-9:
-        rest = basis - np.outer(radial, radial @ basis)
-        u, _, _ = np.linalg.svd(rest, full_matrices=False)
-        basis = np.column_stack([radial, u[:, :m - 1]])
-    return basis.astype(complex)
+        u, _, _ = np.linalg.svd(basis - np.outer(radial, radial @ basis), full_matrices=False)
+        basis, first = u[:, :m - 1], [radial]
+    if len(signals):
+        P, T, used = signals @ basis, np.eye(basis.shape[1]), []
+        for i in range(basis.shape[1]):
+            sub = np.abs(P[:, i:])
+            sub[used] = 0.0
+            r, c = np.unravel_index(int(np.argmax(sub)), sub.shape)
+            if sub[r, c] <= 1e-12:
+                break
+            c += i
+            P[:, [i, c]], T[:, [i, c]] = P[:, [c, i]], T[:, [c, i]]
+            T[:, i], P[:, i] = T[:, i] / P[r, i], P[:, i] / P[r, i]
+            for k in range(basis.shape[1]):
+                if k != i:
+                    T[:, k], P[:, k] = T[:, k] - P[r, k] * T[:, i], P[:, k] - P[r, k] * P[:, i]
+            used.append(r)
+        basis = basis @ T
+    return np.column_stack(first + [basis]).astype(complex)
 
 
 def _radial(names, x0, rest) -> np.ndarray | None:
@@ -394,11 +443,16 @@ def _is_quaternion_norm(v, names, x0, weights) -> bool:
 
 
 def _neutral_name(content, names, v, weights) -> str:
-    attitude = {s: content.get(s, 0.0) for s in _ANGLES}
-    if attitude and max(attitude.values()) > 0 and max(attitude, key=attitude.get) == "psi":
+    """Name a neutral mode of the coupled states by its dominant signal (or state)."""
+    if content and max(content.values()) > 0:
+        dominant = max(content, key=content.get)
+    else:
+        dominant = names[int(np.argmax(np.abs(v) * weights))]
+    if dominant == "psi":
         return "heading"
-    k = int(np.argmax(np.abs(v) * weights))
-    return f"position {names[k]}" if names[k] in _POSITIONS else f"neutral {names[k]}"
+    if dominant == "z_f":
+        return "height"        # z_f coupled to the rest (density from the atmosphere): not a pure shift
+    return f"position {dominant}" if dominant in _POSITIONS else f"neutral {dominant}"
 
 
 def _dynamic_name(kind: str, c: Mapping[str, float]) -> str:
