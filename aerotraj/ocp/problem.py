@@ -1,0 +1,411 @@
+"""The problem statement: :class:`OptimalControlProblem`.
+
+A trajectory question about any :class:`~aerotraj.model.Model` is stated with symbols:
+
+* **data** (:meth:`~OptimalControlProblem.data`): numbers the answer depends on and a
+  re-solve may change without rebuilding (target range, launch speed). Every model
+  parameter (gravity, wind, K0 …) is data too, under its own name, defaulting to the
+  model's default;
+* **decision parameters** (:meth:`~OptimalControlProblem.parameter`): static unknowns
+  such as the launch elevation θ0 or a free final time; naming a model parameter makes
+  that parameter a decision;
+* the **span** of the independent variable (:meth:`~OptimalControlProblem.span`), whose
+  ends are numbers or expressions of data and decisions (a decision end is a free final
+  time, or a free final range);
+* **initial and final conditions** (:meth:`~OptimalControlProblem.initial_state`,
+  :meth:`~OptimalControlProblem.initial`, :meth:`~OptimalControlProblem.final`), fixed
+  or bounded; states not mentioned are free;
+* **path bounds** on states, controls and any expression
+  (:meth:`~OptimalControlProblem.bound`);
+* an **objective** with terminal and integral terms
+  (:meth:`~OptimalControlProblem.minimize`, :meth:`~OptimalControlProblem.maximize`).
+
+Expressions are CasADi SX expressions of the model's symbols (``model["z_f"]``, outputs
+such as ``model["alpha"]``, the independent variable, model parameters) and of the data
+and decision symbols; a string names any of these. :meth:`~OptimalControlProblem.build`
+transcribes the statement once into a direct-collocation NLP
+(:class:`~aerotraj.ocp.transcription.CollocationSolver`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Mapping
+
+import casadi as ca
+import numpy as np
+
+from ..model import Model, Var, _unknown
+from .collocation import CollocationScheme
+
+__all__ = ["OptimalControlProblem", "ProblemError", "Decision", "Condition", "PathBound"]
+
+
+class ProblemError(ValueError):
+    """The problem statement is malformed (unknown name, missing span, bad bound)."""
+
+
+@dataclass(frozen=True)
+class Decision:
+    """A static decision parameter.
+
+    Attributes
+    ----------
+    var : Var
+        Name, unit and description.
+    symbol : casadi.SX
+        Its symbol in the problem's expressions.
+    lower, upper : float
+        Bounds (``±inf`` for none).
+    guess : float
+        Initial guess for the first solve.
+    """
+
+    var: Var
+    symbol: ca.SX
+    lower: float
+    upper: float
+    guess: float
+
+
+@dataclass(frozen=True)
+class Condition:
+    """A boundary condition ``lower <= expr - offset <= upper`` at the initial or final point.
+
+    ``offset`` is an expression of data and decisions (``0`` when the bounds are plain
+    numbers); ``name`` labels the condition in :meth:`Solution.verify` reports.
+    """
+
+    name: str
+    expr: ca.SX
+    lower: float
+    upper: float
+    offset: ca.SX
+
+
+@dataclass(frozen=True)
+class PathBound:
+    """``lower <= expr - offset <= upper`` at every mesh and collocation point."""
+
+    name: str
+    expr: ca.SX
+    lower: float
+    upper: float
+    offset: ca.SX
+
+
+def _sx(value, what: str) -> ca.SX:
+    if isinstance(value, ca.SX):
+        if value.numel() != 1:
+            raise ProblemError(f"{what} must be a scalar expression, got shape {value.shape}")
+        return value
+    if isinstance(value, (ca.MX, ca.DM)):
+        raise ProblemError(f"{what} must be an SX expression or a number, got {type(value).__name__}")
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise ProblemError(f"{what} must be a number or an SX expression, got {value!r}") from None
+    if math.isnan(number):
+        raise ProblemError(f"{what} is NaN")
+    return ca.SX(number)
+
+
+class OptimalControlProblem:
+    """An optimal-control problem on a model, transcribed by direct collocation.
+
+    Parameters
+    ----------
+    model : Model
+        The dynamics ``dx/ds = f(x, u, p)``; ``s`` may be time or, after
+        ``model.with_independent("x_f")`` (7.3.37), downrange distance.
+    intervals : int
+        Number ``N`` of mesh intervals.
+    degree : int
+        Collocation points per interval.
+    points : {"legendre", "radau"}
+        Collocation point family (order ``2d`` or ``2d − 1`` at the mesh points).
+    mesh : array_like, optional
+        Mesh as ``N + 1`` increasing fractions of the span from 0 to 1 (default
+        uniform); overrides ``intervals``.
+
+    Examples
+    --------
+    >>> from aerotraj.models import ARROW_7_3_4            # doctest: +SKIP
+    >>> m = ARROW_7_3_4.model().with_independent("x_f")    # doctest: +SKIP
+    >>> ocp = OptimalControlProblem(m, intervals=10)        # doctest: +SKIP
+    >>> R = ocp.data("R", 300.0, unit="ft")                  # doctest: +SKIP
+    >>> th = ocp.parameter("theta0", guess=0.05, lower=0, upper=1.5)   # doctest: +SKIP
+    >>> ocp.span(0.0, R)                                     # doctest: +SKIP
+    >>> ocp.initial_state({"u": 210.0, "w": 0, "q": 0, "t": 0, "z_f": 0, "theta": th})  # doctest: +SKIP
+    >>> ocp.final("z_f", equals=0.0)                         # doctest: +SKIP
+    >>> sol = ocp.build().solve()                            # doctest: +SKIP
+    """
+
+    def __init__(self, model: Model, *, intervals: int = 20, degree: int = 3, points: str = "legendre",
+                 mesh=None):
+        if not isinstance(model, Model):
+            raise ProblemError(f"model must be an aerotraj Model, got {type(model).__name__}")
+        self.model = model
+        self.scheme = CollocationScheme(degree, points)
+        self.mesh = self._mesh(intervals, mesh)
+        self.data_vars: dict[str, tuple[Var, ca.SX, float]] = {}
+        for var in model.parameters:
+            self.data_vars[var.name] = (var, model[var.name], np.nan if var.default is None else var.default)
+        self.decisions: dict[str, Decision] = {}
+        self.start: ca.SX | None = None
+        self.end: ca.SX | None = None
+        self.initial_conditions: list[Condition] = []
+        self.final_conditions: list[Condition] = []
+        self.path_bounds: list[PathBound] = []
+        self.terminal_cost = ca.SX(0)
+        self.integral_cost = ca.SX(0)
+        self.sense = 1.0
+
+    @staticmethod
+    def _mesh(intervals, mesh) -> np.ndarray:
+        if mesh is None:
+            if not (isinstance(intervals, (int, np.integer)) and intervals >= 1):
+                raise ProblemError(f"intervals must be a positive integer, got {intervals!r}")
+            return np.linspace(0.0, 1.0, int(intervals) + 1)
+        mesh = np.asarray(mesh, dtype=float).reshape(-1)
+        if mesh.size < 2 or mesh[0] != 0.0 or mesh[-1] != 1.0 or np.any(np.diff(mesh) <= 0):
+            raise ProblemError("mesh must be increasing fractions of the span from 0.0 to 1.0 "
+                               f"(at least two values), got {mesh.tolist()}")
+        return mesh
+
+    @property
+    def intervals(self) -> int:
+        """Number of mesh intervals ``N``."""
+        return self.mesh.size - 1
+
+    # -- symbols -------------------------------------------------------------------
+    def _check_new_name(self, name: str) -> None:
+        if not isinstance(name, str) or not name.isidentifier():
+            raise ProblemError(f"name must be an identifier string, got {name!r}")
+        taken = set(self.model.signal_names) | set(self.data_vars) | set(self.decisions)
+        if name in taken and name not in self.model.parameter_names:
+            raise ProblemError(f"name {name!r} is already used by the model or this problem")
+
+    def data(self, name: str, value: float, *, unit: str = "", description: str = "") -> ca.SX:
+        """Declare numeric problem data: an NLP parameter a re-solve may change.
+
+        Parameters
+        ----------
+        name : str
+            Identifier (not a model signal).
+        value : float
+            Default value, in the model's units.
+        unit, description : str
+            Documentation.
+
+        Returns
+        -------
+        casadi.SX
+            Its symbol, for use in expressions.
+        """
+        self._check_new_name(name)
+        if name in self.model.parameter_names:
+            raise ProblemError(f"{name!r} is a model parameter and already data: pass its value to "
+                               f"solve(data={{{name!r}: ...}})")
+        symbol = ca.SX.sym(name)
+        self.data_vars[name] = (Var(name, unit, description, value), symbol, float(value))
+        return symbol
+
+    def parameter(self, name: str, *, guess: float, lower: float = -math.inf, upper: float = math.inf,
+                  unit: str = "", description: str = "") -> ca.SX:
+        """Declare a static decision parameter (launch elevation, free final time, ...).
+
+        Naming a model parameter turns it from data into a decision.
+
+        Parameters
+        ----------
+        name : str
+            Identifier.
+        guess : float
+            Initial guess, within the bounds.
+        lower, upper : float
+            Bounds (default none).
+        unit, description : str
+            Documentation.
+
+        Returns
+        -------
+        casadi.SX
+            Its symbol, for use in expressions.
+        """
+        self._check_new_name(name)
+        lower, upper, guess = float(lower), float(upper), float(guess)
+        if not lower <= guess <= upper:
+            raise ProblemError(f"parameter {name!r}: guess {guess} is outside its bounds [{lower}, {upper}]")
+        if name in self.model.parameter_names:
+            var, symbol, _ = self.data_vars.pop(name)
+        else:
+            var, symbol = Var(name, unit, description), ca.SX.sym(name)
+        self.decisions[name] = Decision(var, symbol, lower, upper, guess)
+        return symbol
+
+    def __getitem__(self, name: str) -> ca.SX:
+        """Symbol of a model signal, data item or decision parameter by name."""
+        if name in self.decisions:
+            return self.decisions[name].symbol
+        if name in self.data_vars:
+            return self.data_vars[name][1]
+        try:
+            return self.model[name]
+        except KeyError:
+            known = tuple(self.model.signal_names) + tuple(self.data_vars) + tuple(self.decisions)
+            raise ProblemError(_unknown("name", name, known)) from None
+
+    def _expr(self, value, what: str) -> ca.SX:
+        return self[value] if isinstance(value, str) else _sx(value, what)
+
+    # -- statement -------------------------------------------------------------------
+    def span(self, start, end) -> None:
+        """Set the span of the independent variable, ``start < end``.
+
+        Parameters
+        ----------
+        start, end : float or SX
+            Numbers or expressions of data and decisions; a decision parameter as ``end``
+            makes the final time (or final range) free.
+        """
+        self.start, self.end = _sx(start, "span start"), _sx(end, "span end")
+        for side, expr in (("start", self.start), ("end", self.end)):
+            self._check_static(expr, f"span {side}")
+
+    def _check_static(self, expr: ca.SX, what: str) -> None:
+        pointwise = ca.vertcat(self.model.x, self.model.u, self.model.s)
+        if ca.depends_on(expr, pointwise):
+            raise ProblemError(f"{what} may depend only on data and decision parameters, not on "
+                               f"states, controls or the independent variable")
+
+    def _condition(self, cls, name, expr, equals, lower, upper, what):
+        e = self._expr(expr, what)
+        if name is None:
+            name = expr if isinstance(expr, str) else str(e)
+        if equals is not None:
+            if lower is not None or upper is not None:
+                raise ProblemError(f"{what} {name!r}: give either equals= or lower=/upper=, not both")
+            lower = upper = equals
+        if lower is None and upper is None:
+            raise ProblemError(f"{what} {name!r}: give equals=, lower= or upper=")
+        sides = []
+        for side, val in (("lower", lower), ("upper", upper)):
+            sides.append(None if val is None else _sx(val, f"{what} {name!r} {side} value"))
+            if sides[-1] is not None:
+                self._check_static(sides[-1], f"{what} {name!r} {side} value")
+        lo, hi = sides
+        numeric = all(s is None or s.is_constant() for s in sides)
+        if numeric:
+            lo_v = -math.inf if lo is None else float(lo)
+            hi_v = math.inf if hi is None else float(hi)
+            if lo_v > hi_v:
+                raise ProblemError(f"{what} {name!r}: lower {lo_v} exceeds upper {hi_v}")
+            return [cls(name, e, lo_v, hi_v, ca.SX(0))]
+        if lo is not None and hi is not None and ca.is_equal(lo, hi, 20):
+            return [cls(name, e, 0.0, 0.0, lo)]
+        out = []
+        if lo is not None:
+            out.append(cls(name, e, 0.0, math.inf, lo))
+        if hi is not None:
+            out.append(cls(name, e, -math.inf, 0.0, hi))
+        return out
+
+    def initial(self, expr, *, equals=None, lower=None, upper=None, name: str | None = None) -> None:
+        """Add an initial condition on a state or expression (fixed or bounded)."""
+        self.initial_conditions += self._condition(Condition, name, expr, equals, lower, upper,
+                                                   "initial condition")
+
+    def initial_state(self, values: Mapping[str, object]) -> None:
+        """Fix initial states by name to numbers or expressions of data and decisions.
+
+        Parameters
+        ----------
+        values : mapping of state name to float or SX
+            E.g. ``{"u": V0, "theta": theta0}``; states not given are free unless
+            bounded with :meth:`initial`.
+        """
+        for state, value in values.items():
+            if state not in self.model.state_names:
+                raise ProblemError(_unknown("state", state, self.model.state_names))
+            self.initial(state, equals=value)
+
+    def final(self, expr, *, equals=None, lower=None, upper=None, name: str | None = None) -> None:
+        """Add a final condition on a state or expression (fixed or bounded)."""
+        self.final_conditions += self._condition(Condition, name, expr, equals, lower, upper,
+                                                 "final condition")
+
+    def bound(self, expr, *, lower=None, upper=None, name: str | None = None) -> None:
+        """Bound a state, control or expression along the whole path.
+
+        Plain numeric bounds on a state or control become bounds of the NLP variables;
+        anything else becomes a constraint at every mesh and collocation point.
+        """
+        self.path_bounds += self._condition(PathBound, name, expr, None, lower, upper, "path bound")
+
+    def minimize(self, terminal=0.0, integral=0.0) -> None:
+        """Minimise ``terminal + ∫ integral ds``.
+
+        Parameters
+        ----------
+        terminal : float, str or SX
+            Expression evaluated at the final point (final states, final value of the
+            independent variable, decisions, data).
+        integral : float, str or SX
+            Integrand, a function of states, controls and the independent variable,
+            integrated by the collocation quadrature.
+        """
+        self.terminal_cost = self._expr(terminal, "terminal cost")
+        self.integral_cost = self._expr(integral, "integral cost")
+        self.sense = 1.0
+
+    def maximize(self, terminal=0.0, integral=0.0) -> None:
+        """Maximise ``terminal + ∫ integral ds`` (see :meth:`minimize`)."""
+        self.minimize(terminal, integral)
+        self.sense = -1.0
+
+    # -- build -----------------------------------------------------------------------
+    def validate(self) -> None:
+        """Check that the statement is complete and uses only known symbols."""
+        if self.start is None:
+            raise ProblemError("no span: call span(start, end) with the limits of the independent "
+                               f"variable {self.model.independent.name!r} "
+                               f"[{self.model.independent.unit}]")
+        known = [self.model.x, self.model.u, self.model.p, self.model.s,
+                 *[d.symbol for d in self.decisions.values()], *[v[1] for v in self.data_vars.values()]]
+        known_set = {str(s) for s in ca.symvar(ca.vertcat(*known))}
+        exprs = [("span", ca.vertcat(self.start, self.end)), ("terminal cost", self.terminal_cost),
+                 ("integral cost", self.integral_cost)]
+        exprs += [(f"condition {c.name!r}", ca.vertcat(c.expr, c.offset))
+                  for c in self.initial_conditions + self.final_conditions + self.path_bounds]
+        for what, e in exprs:
+            for s in ca.symvar(e):
+                if str(s) not in known_set:
+                    raise ProblemError(f"{what} uses the symbol {s} that belongs neither to the model "
+                                       f"nor to this problem (made with another model?)")
+
+    def build(self, **options):
+        """Transcribe into a direct-collocation NLP and create the Ipopt solver (once).
+
+        Parameters
+        ----------
+        **options
+            Passed to :class:`~aerotraj.ocp.transcription.CollocationSolver`
+            (``ipopt`` options, ``tol``).
+
+        Returns
+        -------
+        CollocationSolver
+            Reusable: ``solve(data, guess=...)`` re-solves with new data, warm-started.
+        """
+        from .transcription import CollocationSolver
+
+        self.validate()
+        return CollocationSolver(self, **options)
+
+    def __repr__(self) -> str:
+        return (f"OptimalControlProblem({self.model.name!r}, {self.intervals} intervals × "
+                f"{self.scheme.points} degree {self.scheme.degree}, decisions "
+                f"[{', '.join(self.decisions)}], {len(self.final_conditions)} final conditions)")
+

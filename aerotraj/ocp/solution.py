@@ -1,0 +1,242 @@
+"""The result of a collocation solve: :class:`Solution`, checked by :meth:`Solution.verify`.
+
+A solution carries Ipopt's verdict (``success``, ``status``, ``message``, iterations,
+time), the decision parameters, the objective, and the trajectory — the same
+:class:`~aerotraj.trajectory.Trajectory` type a simulation returns, sampled at the mesh
+and collocation points and interpolated between them with the collocation polynomials.
+:meth:`Solution.verify` re-simulates the optimum with CVODES from the optimal initial
+state and parameters and reports how far the simulation ends from the final conditions
+(the miss distance, for a target problem) and from the collocation states.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+from ..trajectory import Trajectory
+
+__all__ = ["Solution", "Verification"]
+
+
+@dataclass(frozen=True)
+class Verification:
+    """Re-simulation of an optimum.
+
+    Attributes
+    ----------
+    trajectory : Trajectory
+        The CVODES simulation from the optimal initial state.
+    final_residuals : dict
+        For each final condition (by name), its violation by the simulated final point
+        in the condition's unit: ``value − target`` for an equality, the distance outside
+        the bounds (0 inside) for an inequality.
+    state_errors : dict
+        For each state, the largest ``|simulated − collocation|`` over the mesh points.
+    """
+
+    trajectory: Trajectory
+    final_residuals: dict
+    state_errors: dict
+
+    @property
+    def max_residual(self) -> float:
+        """Largest absolute final-condition residual (0 without final conditions)."""
+        return max((abs(v) for v in self.final_residuals.values()), default=0.0)
+
+
+class Solution:
+    """An optimal-control solution (in the style of scipy's ``OptimizeResult``).
+
+    Attributes
+    ----------
+    success : bool
+        Ipopt converged (and every model guard holds along the solution).
+    status : str
+        Ipopt's return status (``"Solve_Succeeded"``, ``"Infeasible_Problem_Detected"`` …).
+    message : str
+        What happened and, on failure, what to try.
+    iterations : int
+        Ipopt iterations.
+    objective : float
+        Value of the stated objective (terminal + integral, with its sign as stated).
+    parameters : dict
+        Decision parameters by name.
+    data : dict
+        The problem data (and model parameters) the solve used.
+    stats : dict
+        Ipopt/CasADi statistics (``solver.stats()``).
+    nlp : dict
+        Raw NLP result (``x``, ``f``, ``g``, ``lam_x``, ``lam_g``), the warm start of a
+        re-solve.
+    """
+
+    def __init__(self, solver, nlp: dict, stats: dict, data: np.ndarray, solve_time: float):
+        self.solver = solver
+        self.nlp = nlp
+        self.stats = dict(stats)
+        self.status = str(stats.get("return_status", "unknown"))
+        self.iterations = int(stats.get("iter_count", 0))
+        self.solve_time = float(solve_time)
+        prob = solver.problem
+        self._decisions, self._Z, self._U = solver.unpack(nlp["x"])
+        self._data = np.asarray(data, dtype=float)
+        self.parameters = dict(zip(solver.decision_names, map(float, self._decisions)))
+        self.data = dict(zip(solver.data_names, map(float, self._data)))
+        self.objective = prob.sense * float(nlp["f"][0])
+        self.start, self.end = solver.span_values(self._decisions, self._data)
+        converged = bool(stats.get("success", False))
+        guard = solver.violated_guard(self._Z, self._U, self._theta, self.end)
+        self.success = converged and guard is None
+        if not converged:
+            inf_pr = stats.get("iterations", {}).get("inf_pr", [math.nan])
+            self.message = (f"Ipopt failed: {self.status} after {self.iterations} iterations (constraint "
+                            f"violation {inf_pr[-1] if inf_pr else math.nan:.3g}); the solution holds the "
+                            f"last iterate. Try a better guess, different bounds on the decision "
+                            f"parameters, or more intervals")
+        elif guard is not None:
+            self.message = (f"Ipopt converged but the model's equations are invalid along the solution: "
+                            f"{guard}")
+        else:
+            self.message = f"Ipopt: {self.status} in {self.iterations} iterations"
+
+    @property
+    def _theta(self) -> np.ndarray:
+        return np.concatenate([self._decisions, self._data])
+
+    @property
+    def model_parameters(self) -> dict:
+        """Values of every model parameter (data or decision) by name."""
+        values = {**self.data, **self.parameters}
+        return {n: values[n] for n in self.solver.problem.model.parameter_names}
+
+    @property
+    def initial_state(self) -> dict:
+        """States at the start of the span, by name."""
+        return dict(zip(self.solver.problem.model.state_names, map(float, self._Z[:, 0])))
+
+    @property
+    def final_state(self) -> dict:
+        """States at the end of the span, by name."""
+        return dict(zip(self.solver.problem.model.state_names, map(float, self._Z[:, -1])))
+
+    @property
+    def controls(self) -> dict:
+        """Piecewise-constant controls by name: one value per mesh interval."""
+        return {n: self._U[i].copy() for i, n in enumerate(self.solver.problem.model.control_names)}
+
+    @property
+    def mesh(self) -> np.ndarray:
+        """Mesh points in the independent variable."""
+        return self.start + (self.end - self.start) * self.solver.problem.mesh
+
+    def _state_at(self, s):
+        """Collocation-polynomial interpolation of the states at values ``s``."""
+        prob = self.solver.problem
+        d = prob.scheme.degree
+        mesh = self.mesh
+        s = np.atleast_1d(np.asarray(s, dtype=float))
+        k = np.clip(np.searchsorted(mesh, s, side="right") - 1, 0, prob.intervals - 1)
+        tau = (s - mesh[k]) / np.diff(mesh)[k]
+        basis = prob.scheme.basis_matrix(tau)                                   # (n, d+1)
+        blocks = self._Z[:, :-1].reshape(self._Z.shape[0], prob.intervals, d + 1)  # (nx, N, d+1)
+        return np.einsum("nj,xnj->xn", basis, blocks[:, k, :]), k
+
+    @cached_property
+    def trajectory(self) -> Trajectory:
+        """States, controls and outputs at the mesh and collocation points.
+
+        ``trajectory.at(s)`` evaluates the states with the collocation polynomials.
+        """
+        solver, prob = self.solver, self.solver.problem
+        m, d = prob.model, prob.scheme.degree
+        pts = solver.points(self.start, self.end)
+        keep = np.ones(pts.size, dtype=bool)
+        if prob.scheme.tau[-1] == 1.0:                                           # Radau: τ_d = next mesh point
+            keep[d:-1:d + 1] = False
+        if not np.all(np.diff(pts[keep]) > 0):
+            raise ValueError(f"the solution's span [{self.start}, {self.end}] is empty or reversed "
+                             f"({self.message}); no trajectory to show")
+        interval = np.minimum(np.arange(pts.size) // (d + 1), prob.intervals - 1)
+        U = self._U[:, interval]
+        Y = solver.outputs_at(self._Z, U, self._theta, pts)
+        signals = {n: self._Z[i, keep] for i, n in enumerate(m.state_names)}
+        signals.update({n: U[i, keep] for i, n in enumerate(m.control_names)})
+        signals.update({n: Y[i, keep] for i, n in enumerate(m.output_names)})
+        variables = [m.independent, *m.states, *m.controls, *m.outputs]
+        states = m.state_names
+
+        def interpolant(s):
+            x, _ = self._state_at(s)
+            return dict(zip(states, x[:, 0]))
+
+        meta = {"solver": "ipopt (direct collocation)", "status": self.status, "success": self.success,
+                "iterations": self.iterations, "objective": self.objective, "parameters": self.parameters,
+                "scheme": f"{prob.scheme.points} degree {d}, {prob.intervals} intervals"}
+        return Trajectory(m.independent.name, pts[keep], signals, units={v.name: v.unit for v in variables},
+                          descriptions={v.name: v.description for v in variables}, meta=meta,
+                          interpolant=interpolant)
+
+    def verify(self, *, rtol: float = 1e-10, atol: float = 1e-10) -> Verification:
+        """Re-simulate the optimum with CVODES and measure the defect.
+
+        Parameters
+        ----------
+        rtol, atol : float
+            CVODES tolerances.
+
+        Returns
+        -------
+        Verification
+            The simulated trajectory, the final-condition residuals of the simulated end
+            point (e.g. the miss distance at the target) and the largest state
+            differences at the mesh points.
+        """
+        from ..simulate import simulate
+
+        prob = self.solver.problem
+        m = prob.model
+        mesh = self.mesh
+        x0 = self._Z[:, 0]
+        p = self.model_parameters
+        if m.nu == 0:
+            sim = simulate(m, x0, p=p, span=(self.start, self.end), grid=mesh, rtol=rtol, atol=atol)
+            pieces = [sim]
+        else:                                            # one integration per control interval
+            pieces, x = [], x0
+            for k in range(prob.intervals):
+                u = dict(zip(m.control_names, self._U[:, k]))
+                piece = simulate(m, x, p=p, u=u, span=(mesh[k], mesh[k + 1]), grid=mesh[k:k + 2],
+                                 rtol=rtol, atol=atol)
+                pieces.append(piece)
+                x = np.array([piece.final[n] for n in m.state_names])
+            sim = _joined(pieces, m)
+        sim_mesh = np.array([[piece[n][0] for piece in pieces] + [pieces[-1][n][-1]] for n in m.state_names])
+        ocp_mesh = self._Z[:, ::prob.scheme.degree + 1]
+        errors = dict(zip(m.state_names, np.max(np.abs(sim_mesh - ocp_mesh), axis=1).tolist()))
+        xf = sim_mesh[:, -1]
+        uf = self._U[:, -1] if m.nu else np.zeros(0)
+        values = self.solver.boundary_residuals("final", xf, uf, self.end, self._theta)
+        residuals = {}
+        for c, v in zip(prob.final_conditions, values):
+            r = v - c.lower if c.lower == c.upper else max(c.lower - v, 0.0, v - c.upper)
+            residuals[c.name] = float(r)
+        return Verification(sim, residuals, errors)
+
+    def __repr__(self) -> str:
+        params = ", ".join(f"{k}={v:.10g}" for k, v in self.parameters.items())
+        return (f"<Solution success={self.success} {self.status!r} iterations={self.iterations} "
+                f"objective={self.objective:.10g} {params}>")
+
+
+def _joined(pieces, model) -> Trajectory:
+    """Concatenate per-interval simulations into one trajectory (shared points once)."""
+    first = pieces[0]
+    names = [n for n in first.names if n != first.independent]
+    grid = np.concatenate([pieces[0].grid] + [p.grid[1:] for p in pieces[1:]])
+    signals = {n: np.concatenate([pieces[0][n]] + [p[n][1:] for p in pieces[1:]]) for n in names}
+    return Trajectory(first.independent, grid, signals, units=dict(first.units),
+                      descriptions=dict(first.descriptions), meta=dict(first.meta))

@@ -1,0 +1,350 @@
+"""Direct-collocation transcription of an :class:`OptimalControlProblem` and its Ipopt solver.
+
+The NLP variables are the decision parameters, the states at every mesh and collocation
+point (one column each, ``N (d+1) + 1`` columns) and one control value per interval
+(piecewise-constant controls). The collocation equations, the end value of each
+interval polynomial, the quadrature of the integral cost and the path expressions are
+one CasADi SX Function of a single interval, evaluated on all ``N`` intervals at once
+with ``Function.map`` — no Python loop over intervals — and the NLP is built once, with
+the problem data (model parameters and :meth:`OptimalControlProblem.data`) as NLP
+parameters, so a re-solve for new data never rebuilds.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from typing import Mapping
+
+import casadi as ca
+import numpy as np
+
+from .blocks import Block, assemble_nlp
+from .guess import initial_guess
+from .problem import OptimalControlProblem, ProblemError
+from .solution import Solution
+
+__all__ = ["CollocationSolver", "IPOPT_DEFAULTS"]
+
+#: Ipopt options used unless overridden (quiet; exact Hessian; MUMPS is the only linear
+#: solver here). ``warm_start_*`` make a re-solve start from the previous primal-dual
+#: point; on a first solve the multipliers start at zero, the least-squares estimate of
+#: a feasibility problem.
+IPOPT_DEFAULTS = {
+    "print_level": 0,
+    "sb": "yes",
+    "hessian_approximation": "exact",
+    "mu_init": 1e-3,
+    "warm_start_init_point": "yes",
+    "warm_start_bound_push": 1e-9,
+    "warm_start_bound_frac": 1e-9,
+    "warm_start_mult_bound_push": 1e-9,
+    "bound_push": 1e-6,
+    "bound_frac": 1e-6,
+}
+
+
+class CollocationSolver:
+    """The transcribed NLP of a problem, with an Ipopt solver created once.
+
+    Parameters
+    ----------
+    problem : OptimalControlProblem
+        The validated statement.
+    tol : float
+        Ipopt's convergence tolerance (scaled NLP error).
+    ipopt : mapping, optional
+        Further Ipopt options (without the ``ipopt.`` prefix), overriding
+        :data:`IPOPT_DEFAULTS`.
+
+    Attributes
+    ----------
+    problem : OptimalControlProblem
+    n_variables, n_constraints : int
+        Size of the NLP.
+    last : Solution or None
+        The previous solution, the warm start of the next :meth:`solve`.
+    """
+
+    def __init__(self, problem: OptimalControlProblem, *, tol: float = 1e-10, ipopt: Mapping | None = None):
+        self.problem = problem
+        m, sch = problem.model, problem.scheme
+        d, N, nx, nu = sch.degree, problem.intervals, m.nx, m.nu
+        self.decision_names = tuple(problem.decisions)
+        self.data_names = tuple(problem.data_vars)
+        P = ca.vertcat(*[dec.symbol for dec in problem.decisions.values()]) if self.decision_names \
+            else ca.SX(0, 1)
+        D = ca.vertcat(*[v[1] for v in problem.data_vars.values()]) if self.data_names else ca.SX(0, 1)
+        theta = ca.vertcat(P, D)
+        ncol = N * (d + 1) + 1
+        n_dec = len(self.decision_names)
+        self._span = ca.Function("span", [theta], [problem.start, problem.end])
+
+        # pointwise expressions: path bounds and integrand
+        x, u, s = m.x, m.u, m.s
+        path_exprs = [b.expr - b.offset for b in self._path_constraints()]
+        pointwise = ca.Function("pointwise", [x, u, s, theta],
+                                [ca.vertcat(*path_exprs) if path_exprs else ca.SX(0, 1),
+                                 problem.integral_cost])
+        # one interval
+        Xc, uk = ca.SX.sym("Xc", nx, d + 1), ca.SX.sym("u", nu)
+        sk, hk = ca.SX.sym("s"), ca.SX.sym("h")
+        tau = sch.tau
+        s_pts = sk + hk * ca.DM(tau).T
+        F = m.f.map(d)(Xc[:, 1:], uk, m.p)
+        defect = hk * F - ca.mtimes(Xc, ca.DM(sch.C))
+        x_end = ca.mtimes(Xc, ca.DM(sch.D))
+        path_pts, integrand = pointwise.map(d + 1)(Xc, uk, s_pts, theta)
+        quad = hk * ca.mtimes(integrand[:, 1:], ca.DM(sch.B))
+        self._path_cols = list(range(d + 1)) if tau[-1] < 1.0 else list(range(d))   # Radau: τ_d = next mesh point
+        interval = ca.Function("interval", [Xc, uk, sk, hk, theta],
+                               [defect, x_end, quad, path_pts[:, self._path_cols]])
+
+        self._boundary = {}
+        for side, conds in (("initial", problem.initial_conditions), ("final", problem.final_conditions)):
+            self._boundary[side] = ca.Function(side, [x, u, s, theta], [
+                ca.vertcat(*[c.expr - c.offset for c in conds]) if conds else ca.SX(0, 1)])
+        terminal = ca.Function("terminal", [x, u, s, theta], [problem.terminal_cost])
+        blocks, lbg, ubg = self._blocks(interval, pointwise, terminal)
+        nlp, derivatives = assemble_nlp(blocks, n_dec + nx * ncol + nu * N, D.numel())
+        self._lbg, self._ubg = np.concatenate(lbg), np.concatenate(ubg)
+        self._lbx, self._ubx = self._variable_bounds(ncol)
+        self.n_variables, self.n_constraints = nlp["x"].numel(), self._lbg.size
+        self._shape = (len(self.decision_names), nx, ncol, nu, N)
+        self.outputs = m.h.map(ncol)
+        self._guards = m.guard_function.map(ncol) if m.guards else None
+        self._theta_to_p = ca.Function("model_p", [theta], [m.p])
+        fixed = [(self._plain(c.expr), c) for c in problem.initial_conditions if c.lower == c.upper]
+        fixed = [(kind_i[1], c) for kind_i, c in fixed if kind_i is not None and kind_i[0] == "state"]
+        self._fixed_states = [i for i, _ in fixed]
+        self._fixed_values = ca.Function("fixed_x0", [theta], [ca.vertcat(*[c.offset + c.lower for _, c in fixed])
+                                                               if fixed else ca.SX(0, 1)])
+        opts = {"print_time": False, "no_nlp_grad": True, "calc_lam_p": False, "ipopt.tol": float(tol)}
+        opts.update({f"ipopt.{k}": v for k, v in {**IPOPT_DEFAULTS, **dict(ipopt or {})}.items()})
+        self.options = opts
+        self._solver = ca.nlpsol("ocp", "ipopt", nlp, {**opts, **derivatives})
+        self.last: Solution | None = None
+
+    # -- construction helpers ----------------------------------------------------------
+    def _blocks(self, interval, pointwise, terminal):
+        """The interval and boundary blocks of the NLP with their constraint bounds."""
+        prob = self.problem
+        m, d, N = prob.model, prob.scheme.degree, prob.intervals
+        nx, nu, n_dec = m.nx, m.nu, len(self.decision_names)
+        ncol = N * (d + 1) + 1
+        n_p = len(self.data_names)
+        z_index = n_dec + np.arange(nx * ncol).reshape(ncol, nx).T                # (nx, ncol)
+        u_index = n_dec + nx * ncol + np.arange(nu * N).reshape(N, nu).T          # (nu, N)
+        p_index = np.arange(n_dec)
+        Pv, Dv = ca.SX.sym("P", n_dec), ca.SX.sym("D", n_p)
+        th = ca.vertcat(Pv, Dv)
+        s0, sf = self._span(th)
+        sense = prob.sense
+
+        # interval k: v = [states at its d+1 points; state at the next mesh point; control; decisions]
+        Xc, x_next, uk, c = ca.SX.sym("Xc", nx, d + 1), ca.SX.sym("xn", nx), ca.SX.sym("u", nu), ca.SX.sym("c", 2)
+        defect, x_end, quad, path = interval(Xc, uk, s0 + (sf - s0) * c[0], (sf - s0) * c[1], th)
+        fn = ca.Function("interval_rows", [ca.vertcat(ca.vec(Xc), x_next, uk, Pv), Dv, c],
+                         [ca.vertcat(ca.vec(defect), x_next - x_end, ca.vec(path)), sense * quad])
+        cols = np.arange(N)[None, :] * (d + 1) + np.arange(d + 1)[:, None]       # (d+1, N)
+        index = np.vstack([z_index[:, cols].transpose(1, 0, 2).reshape((d + 1) * nx, N),
+                           z_index[:, (d + 1)::(d + 1)], u_index,
+                           np.repeat(p_index[:, None], N, axis=1)])
+        consts = np.vstack([prob.mesh[:-1], np.diff(prob.mesh)])
+        blocks = [Block(fn, index, consts)]
+        path_lb = [b.lower for b in self._path_constraints()]
+        path_ub = [b.upper for b in self._path_constraints()]
+        per = nx * (d + 1)
+        npc = len(self._path_cols)
+        lbg = [np.tile(np.concatenate([np.zeros(per), np.tile(path_lb, npc)]), N)]
+        ubg = [np.tile(np.concatenate([np.zeros(per), np.tile(path_ub, npc)]), N)]
+
+        # boundary points: v = [state; control; decisions]
+        x, u = ca.SX.sym("x", nx), ca.SX.sym("u", nu)
+        for side, conds, col, ucol, s_b in (("initial", prob.initial_conditions, 0, 0, s0),
+                                            ("final", prob.final_conditions, ncol - 1, N - 1, sf)):
+            rows = [self._boundary[side](x, u, s_b, th)]
+            lo, hi = [c_.lower for c_ in conds], [c_.upper for c_ in conds]
+            objective = ca.SX(0)
+            if side == "final":
+                path_end, _ = pointwise(x, u, sf, th)
+                rows.append(path_end)
+                lo, hi = lo + path_lb, hi + path_ub
+                objective = sense * terminal(x, u, sf, th)
+            g_side = ca.vertcat(*rows)
+            if g_side.numel() == 0 and not ca.depends_on(objective, ca.vertcat(x, u, Pv)):
+                continue
+            fn = ca.Function(f"{side}_rows", [ca.vertcat(x, u, Pv), Dv, ca.SX.sym("c", 0)], [g_side, objective])
+            index = np.concatenate([z_index[:, col], u_index[:, ucol] if nu else [], p_index]).astype(int)
+            blocks.append(Block(fn, index[:, None], np.zeros((0, 1))))
+            lbg.append(np.asarray(lo, dtype=float))
+            ubg.append(np.asarray(hi, dtype=float))
+        return blocks, lbg, ubg
+
+    def _plain(self, expr):
+        """``("state"|"control"|"decision", index)`` if ``expr`` is one of those symbols."""
+        if not expr.is_symbolic():
+            return None
+        m = self.problem.model
+        for kind, vec in (("state", m.x), ("control", m.u)):
+            for i in range(vec.numel()):
+                if ca.is_equal(expr, vec[i]):
+                    return kind, i
+        for i, dec in enumerate(self.problem.decisions.values()):
+            if ca.is_equal(expr, dec.symbol):
+                return "decision", i
+        return None
+
+    def _is_variable_bound(self, b) -> bool:
+        return b.offset.is_zero() and self._plain(b.expr) is not None
+
+    def _path_constraints(self):
+        return [b for b in self.problem.path_bounds if not self._is_variable_bound(b)]
+
+    def _variable_bounds(self, ncol):
+        prob = self.problem
+        m = prob.model
+        lp = np.array([dec.lower for dec in prob.decisions.values()])
+        up = np.array([dec.upper for dec in prob.decisions.values()])
+        lz, uz = np.full((m.nx, ncol), -np.inf), np.full((m.nx, ncol), np.inf)
+        lu, uu = np.full((m.nu, prob.intervals), -np.inf), np.full((m.nu, prob.intervals), np.inf)
+        for b in prob.path_bounds:
+            if not self._is_variable_bound(b):
+                continue
+            kind, i = self._plain(b.expr)
+            lo_arr, up_arr = {"state": (lz, uz), "control": (lu, uu), "decision": (lp, up)}[kind]
+            lo_arr[i] = np.maximum(lo_arr[i], b.lower)
+            up_arr[i] = np.minimum(up_arr[i], b.upper)
+        return (np.concatenate([lp, lz.T.ravel(), lu.T.ravel()]),
+                np.concatenate([up, uz.T.ravel(), uu.T.ravel()]))
+
+    # -- numeric helpers ------------------------------------------------------------------
+    def data_vector(self, data: Mapping | None) -> np.ndarray:
+        """Problem data by name (defaults for the rest) as the NLP parameter vector."""
+        data = dict(data or {})
+        unknown = [k for k in data if k not in self.data_names]
+        if unknown:
+            known = ", ".join(self.data_names)
+            hint = " (it is a decision parameter: bound it with bounds=)" if unknown[0] in self.decision_names \
+                else ""
+            raise ProblemError(f"unknown data {unknown[0]!r}{hint}; data of this problem: {known}")
+        values = []
+        for name in self.data_names:
+            var, _, default = self.problem.data_vars[name]
+            val = data.get(name, default)
+            try:
+                val = float(val)
+            except (TypeError, ValueError):
+                raise ProblemError(f"data {name!r} must be a number, got {val!r}") from None
+            if not math.isfinite(val):
+                raise ProblemError(f"data {name!r} [{var.unit}] ({var.description}) has no finite value "
+                                   f"({val}): pass it as solve(data={{{name!r}: ...}})")
+            values.append(val)
+        return np.array(values)
+
+    def span_values(self, decisions: np.ndarray, data: np.ndarray) -> tuple[float, float]:
+        """Numeric ``(start, end)`` of the span for decision and data values."""
+        s0, sf = self._span(np.concatenate([decisions, data]))
+        return float(s0), float(sf)
+
+    def unpack(self, w: np.ndarray):
+        """Split an NLP vector into decisions, states ``(nx, ncol)`` and controls ``(nu, N)``."""
+        n_dec, nx, ncol, nu, N = self._shape
+        w = np.asarray(w, dtype=float).reshape(-1)
+        Z = w[n_dec:n_dec + nx * ncol].reshape(ncol, nx).T
+        U = w[n_dec + nx * ncol:].reshape(N, nu).T
+        return w[:n_dec], Z, U
+
+    def pack(self, decisions, Z, U) -> np.ndarray:
+        """Inverse of :meth:`unpack`."""
+        return np.concatenate([np.asarray(decisions, dtype=float).reshape(-1), np.asarray(Z).T.ravel(),
+                               np.asarray(U).T.ravel()])
+
+    def points(self, start: float, end: float) -> np.ndarray:
+        """Values of the independent variable at every state column, shape ``(ncol,)``."""
+        frac, tau = self.problem.mesh, self.problem.scheme.tau
+        local = (frac[:-1, None] + np.diff(frac)[:, None] * tau[None, :]).ravel()
+        return start + (end - start) * np.append(local, 1.0)
+
+    def model_p(self, theta) -> np.ndarray:
+        """Model parameter vector from decisions and data ``theta``."""
+        return np.asarray(self._theta_to_p(theta)).reshape(-1)
+
+    def outputs_at(self, Z, U_cols, theta, pts) -> np.ndarray:
+        """Model outputs at every state column, shape ``(ny, ncol)``."""
+        return np.asarray(self.outputs(Z, U_cols, self.model_p(theta), pts))
+
+    def violated_guard(self, Z, U, theta, end) -> str | None:
+        """Message of the first model guard violated at a state column, or None."""
+        if self._guards is None:
+            return None
+        prob = self.problem
+        d = prob.scheme.degree
+        cols = np.minimum(np.arange(Z.shape[1]) // (d + 1), prob.intervals - 1)
+        s0, _ = self.span_values(theta[:len(self.decision_names)], theta[len(self.decision_names):])
+        vals = np.asarray(self._guards(Z, U[:, cols], self.model_p(theta), self.points(s0, end)))
+        for g, row in zip(prob.model.guards, vals):
+            bad = np.flatnonzero(~(row > 0))
+            if bad.size:
+                return f"{g.message} (at {prob.model.independent.name} = {self.points(s0, end)[bad[0]]:.6g})"
+        return None
+
+    def fixed_initial_state(self, theta) -> np.ndarray | None:
+        """The initial state fixed by equality initial conditions, or None if one is free."""
+        x0 = np.full(self.problem.model.nx, np.nan)
+        x0[self._fixed_states] = np.asarray(self._fixed_values(theta)).reshape(-1)
+        return None if np.any(np.isnan(x0)) else x0
+
+    def boundary_residuals(self, side: str, x, u, s, theta) -> np.ndarray:
+        """Values ``expr - offset`` of the initial or final conditions at a point."""
+        if side not in self._boundary:
+            return np.zeros(0)
+        return np.asarray(self._boundary[side](x, u, s, theta)).reshape(-1)
+
+    # -- solve ----------------------------------------------------------------------------
+    def solve(self, data: Mapping | None = None, *, guess=None, bounds: Mapping | None = None,
+              warm: bool = True) -> Solution:
+        """Solve the NLP for the given data.
+
+        Parameters
+        ----------
+        data : mapping, optional
+            Values of problem data and model parameters by name; the others keep their
+            defaults.
+        guess : Trajectory, Solution, mapping or None
+            Initial guess (see :func:`aerotraj.ocp.guess.initial_guess`). ``None``: the
+            previous solution if ``warm`` and one exists (a warm re-solve), otherwise a
+            simulation of the decision parameters' guesses.
+        bounds : mapping of decision name to (lower, upper), optional
+            New bounds of decision parameters for this solve.
+        warm : bool
+            Start from the previous solution's primal-dual point when ``guess`` is None.
+
+        Returns
+        -------
+        Solution
+            Check ``success``; on failure ``message`` gives Ipopt's status and the
+            solution holds the last iterate.
+        """
+        p = self.data_vector(data)
+        lbx, ubx = self._lbx.copy(), self._ubx.copy()
+        for name, (lo, hi) in dict(bounds or {}).items():
+            if name not in self.decision_names:
+                raise ProblemError(f"bounds given for {name!r}, which is not a decision parameter; "
+                                   f"decisions: {', '.join(self.decision_names) or '(none)'}")
+            if not float(lo) < float(hi):
+                raise ProblemError(f"bounds of {name!r}: lower {lo} must be below upper {hi}")
+            i = self.decision_names.index(name)
+            lbx[i], ubx[i] = float(lo), float(hi)
+        args = {"p": p, "lbx": lbx, "ubx": ubx, "lbg": self._lbg, "ubg": self._ubg}
+        if guess is None and warm and self.last is not None:
+            args.update(x0=self.last.nlp["x"], lam_x0=self.last.nlp["lam_x"], lam_g0=self.last.nlp["lam_g"])
+        else:
+            args["x0"] = initial_guess(self, guess, p)
+        tic = time.perf_counter()
+        result = self._solver(**args)
+        elapsed = time.perf_counter() - tic
+        stats = self._solver.stats()
+        nlp = {k: np.asarray(v).reshape(-1) for k, v in result.items()}
+        self.last = Solution(self, nlp, stats, p, elapsed)
+        return self.last
