@@ -100,8 +100,10 @@ def _finite(cls: str, name: str, value, *, positive=False, below_90=False) -> fl
     if positive and value <= 0:
         raise TrimError(f"{cls}.{name} must be a positive airspeed, got {value:g}")
     if below_90 and not abs(value) < math.pi / 2:
-        raise TrimError(f"{cls}.{name} = {value:g} rad is not within ±90° (angles are in radians: "
-                        f"{value:g}° would be {math.radians(value):.6g} rad)")
+        hint = (f"; angles are in radians: {value:g}° would be {math.radians(value):.6g} rad"
+                if abs(value) > 2 * math.pi else "")
+        raise TrimError(f"{cls}.{name} = {value:g} rad ({math.degrees(value):.4g}°) is not within "
+                        f"±90°{hint}")
     return value
 
 

@@ -280,7 +280,7 @@ def test_si_units_trim_is_the_same_airplane():
 def test_bad_requests_name_the_field(navion):
     with pytest.raises(TrimError, match=r"Level\.V must be a positive airspeed"):
         Level(V=-5.0, h=0.0)
-    with pytest.raises(TrimError, match=r"Climb\.gamma = 30 rad .* radians"):
+    with pytest.raises(TrimError, match=r"Climb\.gamma = 30 rad .*±90°; .*30° would be 0.523599 rad"):
         Climb(V=150.0, h=0.0, gamma=30.0)
     with pytest.raises(TrimError, match="exactly one of bank, turn_rate, load_factor; got bank, turn_rate"):
         Turn(V=150.0, h=0.0, bank=0.3, turn_rate=0.1)

@@ -1,0 +1,318 @@
+"""Trim an aircraft data file in steady flight: level, climb, coordinated turn or sideslip.
+
+``aerotraj trim AIRCRAFT [--speed V] [--altitude H] [--gamma DEG | --bank DEG |
+--turn-rate DEG/S | --load-factor N | --beta DEG] [--atmosphere] [--json] [--out DIR]``
+
+AIRCRAFT is a data file (format: ``shared/data/aircraft/README.md``) or a built-in name
+(``navion``). Speeds and altitudes are in the file's units (ft/s and ft for an English
+file, m/s and m for SI), angles in degrees. Without a condition the airplane is trimmed
+in level flight at the file's reference speed and altitude with its constant density;
+``--atmosphere`` takes the density from the US Standard Atmosphere 1976 at the altitude.
+
+``--speeds VMIN VMAX`` trims a level (or climbing, with ``--gamma``) sweep over a speed
+range instead, each point warm-started from its neighbour, and prints the table of α,
+θ, δe and T; with ``--out`` it also plots it (``trim_sweep.png``). The
+``problems/navion_trim.py`` script is this sweep for the Navion.
+
+The helpers :func:`add_aircraft_arguments`, :func:`aircraft_from_args` and
+:func:`condition_from_args` are shared with the ``linearize`` app.
+"""
+
+from __future__ import annotations
+
+import argparse
+import functools
+import json
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+
+from ..aero.aircraft_data import load_aircraft
+from ..models.aircraft import aircraft_model
+from ..trim import Climb, Level, Sideslip, TrimPoint, Turn, trim, trim_sweep
+from ._common import (add_out_argument, finite_float, format_table, make_main, output_directory,
+                      positive_float, reports_errors, write_result)
+
+__all__ = ["add_arguments", "run", "main", "table_main", "add_aircraft_arguments",
+           "aircraft_from_args", "condition_from_args"]
+
+PROG = "aerotraj trim"
+
+
+# ------------------------------------------------------------------------------------------
+# Arguments shared with the linearize app
+# ------------------------------------------------------------------------------------------
+
+def add_aircraft_arguments(parser: argparse.ArgumentParser, *, aircraft_default: str | None = None) -> None:
+    """AIRCRAFT, the flight condition (speed, altitude, γ / turn / β) and ``--atmosphere``."""
+    if aircraft_default is None:
+        parser.add_argument("aircraft", metavar="AIRCRAFT",
+                            help="aircraft data file (JSON) or built-in name, e.g. navion")
+    else:
+        parser.add_argument("aircraft", metavar="AIRCRAFT", nargs="?", default=aircraft_default,
+                            help=f"aircraft data file (JSON) or built-in name (default {aircraft_default})")
+    parser.add_argument("--speed", type=positive_float, metavar="V",
+                        help="airspeed in the file's units: ft/s (English) or m/s (SI); default: "
+                             "the file's reference speed")
+    parser.add_argument("--altitude", type=finite_float, metavar="H",
+                        help="geometric altitude in ft (English) or m (SI); default: the file's "
+                             "reference altitude")
+    parser.add_argument("--atmosphere", action="store_true",
+                        help="density from the US Standard Atmosphere 1976 at the altitude "
+                             "(default: the file's constant reference density)")
+    condition = parser.add_argument_group("flight condition (default: level flight)")
+    condition.add_argument("--gamma", type=finite_float, metavar="DEG",
+                           help="flight-path angle of a steady climb (> 0) or descent (< 0) [deg]")
+    condition.add_argument("--bank", type=finite_float, metavar="DEG",
+                           help="coordinated level turn at this bank angle [deg] (> 0: right)")
+    condition.add_argument("--turn-rate", type=finite_float, metavar="DEG/S",
+                           help="coordinated level turn at this turn rate [deg/s] (> 0: right)")
+    condition.add_argument("--load-factor", type=finite_float, metavar="N",
+                           help="coordinated level turn at this load factor (> 1)")
+    condition.add_argument("--beta", type=finite_float, metavar="DEG",
+                           help="steady straight sideslip at this sideslip angle [deg]")
+
+
+def aircraft_from_args(args: argparse.Namespace):
+    """``(data, model)``: the data file and its 12-state model with the chosen density."""
+    try:
+        data = load_aircraft(args.aircraft)
+    except FileNotFoundError as err:
+        raise ValueError(str(err)) from None
+    return data, aircraft_model(data, density="atmosphere" if args.atmosphere else "constant")
+
+
+def condition_from_args(args: argparse.Namespace, data, *, speed: float | None = None):
+    """The trim condition the options ask for (radians inside), checked for conflicts."""
+    V = speed if speed is not None else (args.speed if args.speed is not None else data.V)
+    h = args.altitude if args.altitude is not None else data.h
+    turn = {k: getattr(args, k) for k in ("bank", "turn_rate", "load_factor") if getattr(args, k) is not None}
+    chosen = [f"--{k.replace('_', '-')}" for k in turn] + [f"--{k}" for k in ("gamma", "beta")
+                                                            if getattr(args, k) is not None]
+    if len(chosen) > 1:
+        raise ValueError(f"give one flight condition, got {' and '.join(chosen)} (turns and sideslips "
+                         f"are level; a climb is straight and without sideslip)")
+    if turn:
+        (key, value), = turn.items()
+        return Turn(V, h, **{key: value if key == "load_factor" else math.radians(value)})
+    if args.beta is not None:
+        return Sideslip(V, h, beta=math.radians(args.beta))
+    if args.gamma is not None:
+        return Climb(V, h, gamma=math.radians(args.gamma))
+    return Level(V, h)
+
+
+# ------------------------------------------------------------------------------------------
+# The app
+# ------------------------------------------------------------------------------------------
+
+def add_arguments(parser: argparse.ArgumentParser, *, aircraft_default: str | None = None,
+                  speeds_default: tuple[float, float] | None = None) -> None:
+    """Options of ``aerotraj trim`` (see the module docstring)."""
+    add_aircraft_arguments(parser, aircraft_default=aircraft_default)
+    parser.add_argument("--speeds", type=positive_float, nargs=2, metavar=("VMIN", "VMAX"),
+                        default=speeds_default,
+                        help="trim a sweep over this speed range instead (file units), warm-started "
+                             "point to point" + (f" (default {speeds_default[0]:g} {speeds_default[1]:g})"
+                                                 if speeds_default else ""))
+    parser.add_argument("--points", type=int, default=39, metavar="N",
+                        help="number of speeds in the sweep (default 39)")
+    parser.add_argument("--json", action="store_true", help="print the result as JSON")
+    add_out_argument(parser, "trim_sweep.png (with --speeds)")
+
+
+@reports_errors(PROG)
+def run(args: argparse.Namespace) -> int:
+    """Trim (or sweep), print the answer, write ``--out``; exit status 1 if no trim exists."""
+    data, model = aircraft_from_args(args)
+    if args.speeds is not None:
+        return _run_sweep(args, data, model)
+    point = trim(model, condition_from_args(args, data))
+    result = _result(point, data)
+    if args.json:
+        print(json.dumps(result, indent=2))
+    else:
+        print(_report(point, data))
+    if args.out is not None:
+        write_result(output_directory(args.out), result)
+    if not point.success:
+        if args.json:
+            print(f"{PROG}: {point.message}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def _units(model) -> dict[str, str]:
+    return {n: model.var(n).unit for n in (*model.state_names, *model.control_names, *model.output_names)}
+
+
+def _result(point: TrimPoint, data) -> dict:
+    return {"aircraft": data.name, "units": data.units, **point.to_dict(),
+            "signal_units": {**_units(point.model), "psi_dot": "rad/s"}}
+
+
+def _rows(point: TrimPoint, data) -> list[tuple[str, str, str]]:
+    """The printed report: (quantity, value, display unit), angles in degrees."""
+    speed, length, force = point.model.var("u").unit, point.model.var("x_f").unit, point.model.var("T").unit
+    deg = math.degrees
+    spec = [("airspeed V", point["V"], speed, "{:.4f}"), ("altitude h", point["h"], length, "{:.1f}"),
+            ("angle of attack alpha", deg(point["alpha"]), "deg", "{:.4f}"),
+            ("sideslip beta", deg(point["beta"]), "deg", "{:.4f}"),
+            ("bank phi", deg(point["phi"]), "deg", "{:.4f}"),
+            ("elevation theta", deg(point["theta"]), "deg", "{:.4f}"),
+            ("flight-path angle gamma", deg(point["gamma"]), "deg", "{:.4f}"),
+            ("turn rate psi_dot", deg(point.psi_dot), "deg/s", "{:.4f}"),
+            ("roll rate p", deg(point["p"]), "deg/s", "{:.4f}"),
+            ("pitch rate q", deg(point["q"]), "deg/s", "{:.4f}"),
+            ("yaw rate r", deg(point["r"]), "deg/s", "{:.4f}"),
+            ("elevator de", deg(point["de"]), "deg", "{:.4f}"),
+            ("aileron da", deg(point["da"]), "deg", "{:.4f}"),
+            ("rudder dr", deg(point["dr"]), "deg", "{:.4f}"),
+            ("thrust T", point["T"], force, "{:.2f}"),
+            ("load factor n", point["n"], "", "{:.5f}"),
+            ("lift coefficient CL", point["CL"], "", "{:.5f}"),
+            ("drag coefficient CD", point["CD"], "", "{:.5f}")]
+    if "rho" in point.outputs:
+        spec.append(("density rho", point["rho"], point.model.var("rho").unit, "{:.6g}"))
+    return [(label, _number(fmt, value), unit) for label, value, unit, fmt in spec]
+
+
+def _number(fmt: str, value: float) -> str:
+    """``fmt.format(value)`` without the sign of a value that rounds to zero ("-0.0000")."""
+    text = fmt.format(value)
+    return text[1:] if text.startswith("-") and not any(c in "123456789" for c in text) else text
+
+
+def _report(point: TrimPoint, data) -> str:
+    head = f"{data.name}: {point.message}"
+    if not point.success and point.achievable is not None:
+        head += "\nnearest trim within the limits:"
+    table = format_table(("quantity", "value", "unit"), _rows(point, data))
+    return f"{head}\n{table}\nlargest scaled residual {point.max_residual:.1e}"
+
+
+# ------------------------------------------------------------------------------------------
+# Sweeps
+# ------------------------------------------------------------------------------------------
+
+def _run_sweep(args, data, model) -> int:
+    if args.points < 2:
+        raise ValueError(f"--points must be at least 2, got {args.points}")
+    vmin, vmax = args.speeds
+    if not vmin < vmax:
+        raise ValueError(f"--speeds VMIN VMAX needs VMIN < VMAX, got {vmin:g} {vmax:g}")
+    speeds = np.linspace(vmin, vmax, args.points)
+    conditions = [condition_from_args(args, data, speed=V) for V in speeds]
+    if not isinstance(conditions[0], (Level, Climb)):
+        raise ValueError("--speeds sweeps level flight or a climb (--gamma); turns and sideslips are "
+                         "trimmed one at a time")
+    sweep = trim_sweep(model, conditions)
+    result = {"aircraft": data.name, "units": data.units,
+              "condition": sweep[0].to_dict()["condition"] | {"V": [float(v) for v in speeds]},
+              "points": [pt.to_dict() for pt in sweep],
+              "signal_units": {**_units(model), "psi_dot": "rad/s"}}
+    if args.json:
+        print(json.dumps(result, indent=2))
+    else:
+        print(_sweep_report(sweep, data, model))
+    if args.out is not None:
+        out = output_directory(args.out)
+        write_result(out, result)
+        path = plot_sweep(sweep, data, model, out / "trim_sweep.png")
+        if not args.json:
+            print(f"wrote {out / 'result.json'} and {path}")
+    return 0 if sweep.success.any() else 1
+
+
+def _sweep_report(sweep, data, model) -> str:
+    speed, force = model.var("u").unit, model.var("T").unit
+    rows = []
+    for pt in sweep:
+        V = pt.condition.V
+        if pt.success:
+            rows.append((f"{V:.1f}", _number("{:.3f}", math.degrees(pt["alpha"])),
+                         _number("{:.3f}", math.degrees(pt["theta"])), _number("{:.3f}", math.degrees(pt["de"])),
+                         f"{pt['T']:.1f}", f"{pt['CL']:.4f}", ""))
+        else:
+            rows.append((f"{V:.1f}", "-", "-", "-", "-", "-", f"no trim ({', '.join(pt.limiting) or pt.status})"))
+    first = sweep[0].condition
+    what = "level flight" if isinstance(first, Level) else f"climb at gamma = {math.degrees(first.gamma):g}°"
+    table = format_table((f"V [{speed}]", "alpha [deg]", "theta [deg]", "de [deg]", f"T [{force}]", "CL", "note"), rows)
+    lines = [f"{data.name}: trim sweep, {what}, h = {first.h:g} {model.var('x_f').unit}", table]
+    failed = [pt for pt in sweep if not pt.success]
+    for reason in dict.fromkeys(pt.message.split(" within the limits: ", 1)[-1] for pt in failed):
+        speeds = [pt.condition.V for pt in failed if pt.message.endswith(reason)]
+        lines.append(f"no trim at V = {min(speeds):g}..{max(speeds):g} {speed}: {reason}")
+    return "\n".join(lines)
+
+
+def plot_sweep(sweep, data, model, path: Path) -> Path:
+    """Angles, elevator and thrust against speed; untrimmable speeds shaded, the limit marked.
+
+    A point that breaks a limit contributes its nearest trim within the limits (at the
+    limiting speed), so the curves run up to the boundary.
+    """
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    speed, force, length = model.var("u").unit, model.var("T").unit, model.var("x_f").unit
+    ok = [pt for pt in sweep if pt.success]
+    edges = {round(pt.achievable.V, 9): pt for pt in sweep
+             if pt.status == "limited" and pt.achievable is not None}
+    curve = sorted([(pt.condition.V, pt) for pt in ok] + [(pt.achievable.V, pt) for pt in edges.values()],
+                   key=lambda item: item[0])
+    V = np.array([v for v, _ in curve])
+
+    def values(name, scale=1.0):
+        return np.array([pt[name] * scale for _, pt in curve])
+
+    deg = 180.0 / math.pi
+    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(7.0, 8.0), constrained_layout=True)
+    axes[0].plot(V, values("alpha", deg), color="C0", label=r"angle of attack $\alpha$")
+    axes[0].plot(V, values("theta", deg), color="C1", linestyle="--", label=r"elevation $\theta$")
+    axes[0].set_ylabel("angle [deg]")
+    axes[0].legend(loc="upper right")
+    axes[1].plot(V, values("de", deg), color="C2")
+    axes[1].set_ylabel(r"elevator $\delta_e$ [deg]")
+    axes[2].plot(V, values("T"), color="C3")
+    axes[2].set_ylabel(f"thrust T [{force}]")
+    axes[2].set_xlabel(f"airspeed V [{speed}]")
+    V_all = [pt.condition.V for pt in sweep]
+    for a in axes:
+        a.grid(True, alpha=0.3)
+        a.set_xlim(min(V_all), max(V_all))
+        a.axvline(data.V, color="0.5", linewidth=0.8, linestyle=":")
+    axes[0].annotate(r"$V_{ref}$", (data.V, 1.0), xycoords=("data", "axes fraction"),
+                     xytext=(3, -12), textcoords="offset points", color="0.4")
+    for edge, pt in edges.items():
+        below = [v for v in V_all if v < edge]
+        lo, hi = (min(V_all), edge) if below else (edge, max(V_all))
+        for a in axes:
+            a.axvspan(lo, hi, color="0.88", zorder=0)
+            a.axvline(edge, color="k", linewidth=0.8)
+        for a, name, scale in zip(axes, ("alpha", "de", "T"), (deg, deg, 1.0)):
+            a.plot([edge], [pt[name] * scale], "kx")
+        words = ", ".join(pt.limiting)
+        side = "minimum" if below else "maximum"
+        axes[0].annotate(f"shaded: no trim ({words})\n{side} trim speed {edge:.1f} {speed}",
+                         (edge, 0.08), xycoords=("data", "axes fraction"),
+                         xytext=(8 if below else -8, 0), textcoords="offset points",
+                         ha="left" if below else "right", va="bottom", fontsize=8)
+    first = sweep[0].condition
+    what = "level flight" if isinstance(first, Level) else rf"climb $\gamma$ = {math.degrees(first.gamma):g}°"
+    rho = ("US 1976 density" if "rho" in sweep[0].outputs
+           else rf"$\rho$ = {data.rho:g} {model.var('rho').unit}")
+    fig.suptitle(f"{data.name}: trim in {what}\nh = {first.h:g} {length}, {rho}")
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
+main = make_main(add_arguments, run, prog=PROG, description=__doc__.splitlines()[0])
+
+#: ``problems/navion_trim.py``: the level-flight trim table of the Navion from 70 to 260 ft/s.
+table_main = make_main(functools.partial(add_arguments, aircraft_default="navion", speeds_default=(70.0, 260.0)),
+                       run, prog="navion_trim.py", description="Trim table of the Navion over its speed range")
