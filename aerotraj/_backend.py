@@ -66,7 +66,7 @@ class NumpyOps:
     @staticmethod
     def scalar(x):
         x = np.asarray(x, dtype=float)
-        return x[()] if x.ndim == 0 else x
+        return float(x) if x.ndim == 0 else x
 
     @staticmethod
     def vec(*entries):
