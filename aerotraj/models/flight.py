@@ -110,10 +110,10 @@ class VariableMass:
     inertia : callable
         ``inertia(W, p) -> dict`` with keys among Ixx Iyy Izz Ixz Ixy Iyz (missing = 0),
         SX expressions of the weight ``W`` and the parameter symbols ``p`` (dict).
-    weight_rate : callable
-        ``weight_rate(state) -> Ẇ`` [lbf/s] (negative for fuel burn) as an expression of
+    weight_rate_fn : callable
+        ``weight_rate_fn(state) -> Ẇ`` [lbf/s] (negative for fuel burn) as an expression of
         the :class:`FlightState` (e.g. proportional to a thrust control).
-    parameters : tuple of Var
+    extra_parameters : tuple of Var
         Parameters used by the two callables.
     g : float
         Default gravity [ft/s²].
@@ -170,7 +170,23 @@ def _inertia_guards(I: Mapping[str, ca.SX], longitudinal: bool, source: str) -> 
 
 
 def flight_state(x, u, p, xdot, *, R_be, sideslip: str, W, g, inertia) -> FlightState:
-    """Assemble a :class:`FlightState` from state, control and parameter symbol dicts."""
+    """Assemble a :class:`FlightState` from state, control and parameter symbol dicts.
+
+    Parameters
+    ----------
+    x, u, p : dict
+        States (with zeros for those the model does not carry), controls, parameters.
+    xdot : dict
+        Acceleration placeholders u̇ … ṙ.
+    R_be : SX
+        Body → Earth direction cosines (7.3.12).
+    sideslip : {"analytic", "experimental"}
+        Definition of β (7.1.4 or 7.1.5).
+    W, g : SX
+        Weight and gravity.
+    inertia : dict
+        Ixx Iyy Izz Ixy Ixz Iyz.
+    """
     V, alpha, beta = frames.aero_angles(x["u"], x["v"], x["w"], sideslip=sideslip)
     return FlightState(x=x, u=u, p=p, xdot=xdot, V=V, alpha=alpha, beta=beta, R_be=R_be, W=W, g=g,
                        inertia=inertia)
