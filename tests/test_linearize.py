@@ -287,3 +287,129 @@ def test_central_differences_have_second_order_error(euler):
     exact = linearize(euler, x=x, u=u).A
     err = [np.abs(central_differences(euler, x=x, u=u, rel_step=h)[0] - exact).max() for h in (1e-2, 5e-3)]
     assert 3.5 < err[0] / err[1] < 4.5
+
+
+# -- the Navion of shared/data/aircraft (aircraft model + trim) --------------------------------
+
+#: Roots of navion.json trimmed level at V_ref with constant density (data README, "Checked values").
+NAVION_ROOTS = {"short period": -2.4972 + 2.5568j, "phugoid": -0.016734 + 0.21388j, "roll": -8.4367 + 0j,
+                "spiral": -0.0083575 + 0j, "Dutch roll": -0.48590 + 2.3470j}
+
+
+@pytest.fixture(scope="module")
+def navion_trim():
+    from aerotraj.models.aircraft import aircraft_model
+    from aerotraj.trim import Level, trim
+    model = aircraft_model("navion")
+    point = trim(model, Level(V=model.data.V, h=0.0))
+    assert point.success, point.message
+    return point
+
+
+@pytest.fixture(scope="module")
+def navion_lin(navion_trim):
+    return linearize(navion_trim.model, navion_trim, outputs=["V", "alpha", "beta", "gamma", "n"])
+
+
+def test_navion_roots_match_the_data_readme_to_0_1_percent(navion_lin):
+    modes = {m.name: m for m in navion_lin.modes()}
+    assert set(modes) == set(NAVION_ROOTS) | {"heading", "position x_f", "position y_f", "position z_f"}
+    for name, root in NAVION_ROOTS.items():
+        assert abs(modes[name].eigenvalue - root) <= 1e-3 * abs(root), (name, modes[name].eigenvalue)
+    # and the five named modes carry the ten non-zero eigenvalues; the other two are zero
+    assert sum(len(modes[n].eigenvalues) for n in NAVION_ROOTS) == 8
+    assert all(modes[n].eigenvalue == 0 for n in modes if n not in NAVION_ROOTS)
+
+
+def test_navion_level_trim_has_no_longitudinal_lateral_coupling(navion_lin):
+    for name, block in navion_lin.cross_coupling().items():
+        assert np.abs(block).max() <= 1e-12, name
+    lon = {m.name for m in navion_lin.longitudinal().modes()}
+    lat = {m.name for m in navion_lin.lateral().modes()}
+    assert {"short period", "phugoid"} <= lon and {"roll", "spiral", "Dutch roll"} <= lat
+
+
+def test_navion_ad_jacobians_match_central_differences(navion_lin, navion_trim):
+    assert_jacobians_agree(navion_lin, *central_differences(navion_trim.model, navion_trim))
+
+
+def _simulate(model, x0, pieces, p, t_grid):
+    """CVODES on the nonlinear model, controls constant on each piece [(t_end, u), ...]."""
+    x_sym, u_sym = model.x, model.u
+    out, t0, x = [], 0.0, np.asarray(x0, dtype=float)
+    for t_end, u in pieces:
+        grid = [t for t in t_grid if t0 < t <= t_end + 1e-12]
+        dae = {"x": x_sym, "p": ca.vertcat(u_sym, model.p), "ode": model.rhs}
+        F = ca.integrator("F", "cvodes", dae, t0, grid, {"abstol": 1e-12, "reltol": 1e-12})
+        xs = np.asarray(F(x0=x, p=np.r_[u, p])["xf"])
+        out.append(xs.T)
+        x, t0 = xs[:, -1], t_end
+    return np.vstack([np.asarray(x0)[None, :]] + out)
+
+
+def _linear_response(lin, pieces, t_grid):
+    """Δẋ = xdot0 + A Δx + B Δu exactly (matrix exponential), Δu constant on each piece."""
+    from scipy.linalg import expm
+    n, m = lin.nx, lin.nu
+    dx, out, t_prev = np.zeros(n), [np.zeros(n)], 0.0
+    for t in t_grid[1:]:
+        du = next(u for t_end, u in pieces if t <= t_end + 1e-12) - lin.u0
+        M = np.zeros((n + m + 1, n + m + 1))
+        M[:n, :n], M[:n, n:n + m], M[:n, -1] = lin.A, lin.B, lin.xdot0
+        E = expm(M * (t - t_prev))
+        dx = E[:n, :n] @ dx + E[:n, n:n + m] @ du + E[:n, -1]
+        out.append(dx)
+        t_prev = t
+    return lin.x0 + np.array(out)
+
+
+def test_elevator_pulse_response_matches_the_linear_model_to_second_order(navion_trim, navion_lin):
+    model, lin = navion_trim.model, navion_lin
+    t_grid = np.linspace(0.0, 8.0, 81)
+    i_de = lin.input_names.index("de")
+    keep = [lin.state_names.index(n) for n in ("u", "w", "q", "z_f", "theta")]
+    errors, scale = [], None
+    for size in (0.02, 0.01):                             # elevator pulse [rad] held for 1 s
+        pulse = lin.u0.copy()
+        pulse[i_de] += size
+        pieces = [(1.0, pulse), (8.0, lin.u0)]
+        nonlinear = _simulate(model, lin.x0, pieces, lin.p0, t_grid)
+        linear = _linear_response(lin, pieces, t_grid)
+        if scale is None:                                 # the size of the larger pulse's response
+            scale = np.abs(linear - _linear_response(lin, [(8.0, lin.u0)], t_grid))[:, keep].max(axis=0)
+        errors.append((np.abs(nonlinear - linear)[:, keep].max(axis=0) / scale).max())
+    assert errors[0] < 0.05                               # the linear model is a good model ...
+    assert 3.5 < errors[0] / errors[1] < 4.5              # ... and its error is second order in the pulse
+
+
+def test_navion_quaternion_model_has_the_same_roots_and_a_constraint_mode(navion_lin):
+    from aerotraj.models.aircraft import aircraft_model
+    from aerotraj.trim import Level, trim
+    model = aircraft_model("navion", attitude="quaternion")
+    point = trim(model, Level(V=model.data.V, h=0.0))
+    modes = {m.name: m for m in linearize(model, point).modes()}
+    euler = {m.name: m for m in navion_lin.modes()}
+    assert set(modes) == set(euler) | {"quaternion norm (constraint)"}
+    for name in NAVION_ROOTS:
+        assert modes[name].eigenvalue == pytest.approx(euler[name].eigenvalue, rel=1e-9)
+    assert modes["quaternion norm (constraint)"].eigenvalue == pytest.approx(-2.0)
+
+
+def test_with_the_atmosphere_z_f_is_no_longer_neutral(navion_lin):
+    from aerotraj.models.aircraft import aircraft_model
+    from aerotraj.trim import Level, trim
+    model = aircraft_model("navion", density="atmosphere")
+    lin = linearize(model, trim(model, Level(V=176.0, h=5000.0)))
+    z = lin.state_names.index("z_f")
+    assert np.abs(lin.A[:, z]).max() > 1e-6 and not np.any(navion_lin.A[:, z])
+    modes = {m.name: m for m in lin.modes()}
+    # constant thrust and speed-independent coefficients: flight at the same dynamic pressure is a
+    # trim at every height, so the height mode is neutral, but its shape carries the speed change
+    height = modes["height"]
+    assert height.eigenvalue == 0 and "position z_f" not in modes
+    shape = height.shape
+    rho = lambda h: float(np.asarray(model.evaluate_outputs(  # noqa: E731
+        dict(lin.operating_point["x"], z_f=-h), lin.operating_point["u"])["rho"]))
+    drho_dh = (rho(5001.0) - rho(4999.0)) / 2.0
+    # q̄ = ½ρV² constant: ΔV/V = −Δρ/(2ρ), with Δh = −Δz_f
+    assert (shape["u"] / shape["z_f"]).real == pytest.approx(176.0 * drho_dh / (2 * rho(5000.0)), rel=1e-3)
