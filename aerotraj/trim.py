@@ -498,17 +498,18 @@ class _TrimProblem:
         self.G = ca.Function("trim_residual", [z, cp], [G])
         self.newton = ca.rootfinder("trim_newton", "newton", self.G,
                                     {"error_on_fail": False, "abstol": NEWTON_TOL, "max_iter": 50})
-        self.post = ca.Function("trim_point", [z, cp], [x, controls, y, G])
-        self.guards = ca.Function("trim_guards", [z, cp], [ca.substitute(
-            model.guard_function(model.x, model.u, model.p, model.s),
-            ca.vertcat(model.x, model.u, model.s), ca.vertcat(x, controls, 0))])
+        guards = ca.substitute(model.guard_function(model.x, model.u, model.p, model.s),
+                               ca.vertcat(model.x, model.u, model.s), ca.vertcat(x, controls, 0))
+        #: (x, u, y, G, guards) at the unknowns z: everything a TrimPoint needs, in one call
+        self.post = ca.Function("trim_point", [z, cp], [x, controls, y, G, guards])
+        self.default_p = model.parameter_vector()
         self._nearest: dict[int, ca.Function] = {}
         self._sens: ca.Function | None = None
         self._bounds: dict[Limits, tuple] = {}
 
     # -- limits ---------------------------------------------------------------------------
     def bounds(self, limits: Limits):
-        """(lower, upper, labels) on z: α and the control limits, |φ|, |θ|, |β| < 89°."""
+        """(lower, upper) bounds on z: α and the control limits, |φ|, |θ|, |β| < 89°."""
         if limits not in self._bounds:
             lo = np.full(len(self.unknown_names), -np.inf)
             hi = np.full(len(self.unknown_names), np.inf)
@@ -528,13 +529,13 @@ class _TrimProblem:
     def violations(self, z: np.ndarray, limits: Limits) -> list[tuple[float, str]]:
         """``(relative violation, limit name)`` of every broken bound, largest first."""
         lo, hi = self.bounds(limits)
-        out = []
-        for i, name in enumerate(self.unknown_names):
-            scale = max(1.0, abs(lo[i]) if np.isfinite(lo[i]) else 1.0, abs(hi[i]) if np.isfinite(hi[i]) else 1.0)
-            if z[i] < lo[i] - 1e-12 * scale:
-                out.append(((lo[i] - z[i]) / scale, _limit_name(name, "min")))
-            elif z[i] > hi[i] + 1e-12 * scale:
-                out.append(((z[i] - hi[i]) / scale, _limit_name(name, "max")))
+        scale = np.maximum(1.0, np.maximum(np.abs(np.where(np.isfinite(lo), lo, 1.0)),
+                                           np.abs(np.where(np.isfinite(hi), hi, 1.0))))
+        below, above = (lo - z) / scale, (z - hi) / scale
+        if not (np.any(below > 1e-12) or np.any(above > 1e-12)):
+            return []
+        out = [(float(b), _limit_name(n, "min")) for n, b in zip(self.unknown_names, below) if b > 1e-12]
+        out += [(float(a), _limit_name(n, "max")) for n, a in zip(self.unknown_names, above) if a > 1e-12]
         return sorted(out, reverse=True)
 
     def active(self, z: np.ndarray, limits: Limits, tol: float = 1e-6) -> tuple[str, ...]:
@@ -682,33 +683,37 @@ def trim(model: Model, condition, *, guess=None, limits: Limits | None = None, p
         raise TrimError(f"condition must be Level, Climb, Turn or Sideslip, got {type(condition).__name__}")
     problem = _problem(model, condition.kind)
     limits = _limits_of(model, limits)
-    pv = model.parameter_vector(p)
+    pv = problem.default_p if p is None else model.parameter_vector(p)
     cp = np.r_[condition.vector(), pv]
     z0 = _initial(problem, condition, pv, guess)
-    _check_guards(problem, z0, cp, condition)
     z = np.asarray(problem.newton(z0, cp)).ravel()
     stats = {"solver": "casadi rootfinder 'newton'", "iterations": problem.newton.stats()["iter_count"]}
-    residual = np.asarray(problem.G(z, cp)).ravel()
-    converged = bool(np.all(np.isfinite(residual))) and np.max(np.abs(residual)) < RESIDUAL_TOL
+    post = _evaluate(problem, z, cp)
+    converged = bool(np.all(np.isfinite(post[3]))) and np.max(np.abs(post[3])) < RESIDUAL_TOL
+    _check_guards(problem, post[4] if converged else _evaluate(problem, z0, cp)[4], condition)
     broken = problem.violations(z, limits) if converged else []
     if converged and not broken:
         return _point(problem, condition, z, cp, limits, True, "converged",
-                      f"trimmed: {_describe(model, condition)}", stats)
+                      f"trimmed: {_describe(model, condition)}", stats, post=post)
     return _limited(problem, condition, z if converged else z0, cp, limits, broken, stats,
                     newton_converged=converged)
 
 
-def _check_guards(problem, z, cp, condition):
-    values = np.asarray(problem.guards(z, cp)).ravel()
+def _evaluate(problem, z, cp) -> list[np.ndarray]:
+    """x, u, y, scaled residuals G and guard values at the unknowns z."""
+    return [np.asarray(v).ravel() for v in problem.post(z, cp)]
+
+
+def _check_guards(problem, values, condition):
     for guard, value in zip(problem.model.guards, values):
         if not value > 0:
             raise SingularityError(f"cannot trim {_describe(problem.model, condition)}: {guard.message}")
 
 
 def _point(problem, condition, z, cp, limits, success, status, message, stats, limiting=(),
-           achievable=None) -> TrimPoint:
+           achievable=None, post=None) -> TrimPoint:
     model = problem.model
-    x, u, y, r = (np.asarray(v).ravel() for v in problem.post(z, cp))
+    x, u, y, r, _ = _evaluate(problem, z, cp) if post is None else post
     return TrimPoint(model=model, condition=condition, x=dict(zip(model.state_names, x)),
                      u=dict(zip(model.control_names, u)),
                      p=dict(zip(model.parameter_names, cp[len(CONDITION_ENTRIES):])),
@@ -759,7 +764,7 @@ def _limited(problem, condition, z0, cp, limits, broken, stats, newton_converged
                       stats, limiting=tuple(n for _, n in broken))
     cp_best = np.r_[c_req[:k], ck, c_req[k + 1:], cp[len(CONDITION_ENTRIES):]]
     z_best = np.asarray(problem.newton(z, cp_best)).ravel()           # polish Ipopt's point
-    if np.max(np.abs(np.asarray(problem.G(z_best, cp_best)))) >= RESIDUAL_TOL:
+    if not np.max(np.abs(_evaluate(problem, z_best, cp_best)[3])) < RESIDUAL_TOL:
         z_best = z
     active = problem.active(z_best, limits)
     same = abs(ck - c_req[k]) <= 1e-9 * max(1.0, abs(c_req[k]))

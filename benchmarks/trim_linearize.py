@@ -1,0 +1,102 @@
+"""Benchmark: trim and exact linearization of the Navion (issue 5).
+
+Run ``python benchmarks/trim_linearize.py``. Every figure is a median over repeats,
+measured in this run beside a baseline measured in the same run, and printed as a
+ratio (no absolute timing is asserted anywhere):
+
+* one trim (level flight at V_ref, the cached Newton solver) against
+  ``scipy.optimize.fsolve`` on the same nine trim equations (finite-difference
+  Jacobian), each from the same default guess; target ≤ 2 ms;
+* a 100-point level-flight speed sweep, each point warm-started from its neighbour,
+  against 100 cold trims; target ≤ 100 ms.
+
+Each ``bench_*`` function returns rows ``(what, median_s, baseline, baseline_s, target_s)``;
+:func:`main` prints them as one table.
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+
+import numpy as np
+
+from aerotraj.models.aircraft import aircraft_model
+from aerotraj.trim import CONDITION_ENTRIES, Level, _default_guess, _problem, trim, trim_sweep
+
+
+def median_times(fns, repeats: int) -> list[float]:
+    """Median wall times [s] of each ``fn()`` over ``repeats`` rounds (after a warm-up round).
+
+    The functions are called in turn within each round, so a change in the machine's
+    load affects a measurement and its baseline alike.
+    """
+    for fn in fns:
+        fn()
+    times = [[] for _ in fns]
+    for _ in range(repeats):
+        for fn, t in zip(fns, times):
+            start = time.perf_counter()
+            fn()
+            t.append(time.perf_counter() - start)
+    return [statistics.median(t) for t in times]
+
+
+def bench_trim(repeats: int = 200) -> list[tuple]:
+    """One trim and a 100-point sweep of the Navion against their baselines."""
+    from scipy.optimize import fsolve
+
+    model = aircraft_model("navion")
+    condition = Level(176.0, 0.0)
+    start = time.perf_counter()
+    first = trim(model, condition)                     # builds and caches the solver
+    build = time.perf_counter() - start
+    assert first.success, first.message
+
+    problem = _problem(model, condition.kind)
+    cp = np.r_[condition.vector(), model.parameter_vector()]
+    z0 = _default_guess(problem, condition, cp[len(CONDITION_ENTRIES):])
+
+    def residual(z):
+        return np.asarray(problem.G(z, cp)).ravel()
+
+    z_scipy = fsolve(residual, z0, xtol=1e-13)
+    assert np.allclose(z_scipy, first._z, atol=1e-9), "fsolve found a different trim"
+
+    one, scipy_one = median_times([lambda: trim(model, condition),
+                                   lambda: fsolve(residual, z0, xtol=1e-13)], repeats)
+
+    conditions = [Level(V, 0.0) for V in np.linspace(90.0, 260.0, 100)]
+    sweep, cold = median_times([lambda: trim_sweep(model, conditions),
+                                lambda: [trim(model, c) for c in conditions]], max(5, repeats // 10))
+    warm_iterations = sum(pt.stats["iterations"] for pt in trim_sweep(model, conditions))
+    cold_iterations = sum(trim(model, c).stats["iterations"] for c in conditions)
+    return [
+        ("trim: first call (builds the solver)", build, "-", float("nan"), float("nan")),
+        ("trim: one level trim (Newton, cached)", one, "scipy fsolve, same equations", scipy_one, 2e-3),
+        (f"trim: 100-point sweep, warm ({warm_iterations} Newton it.)", sweep,
+         f"100 cold trims ({cold_iterations} it.)", cold, 100e-3),
+    ]
+
+
+#: The benchmarks :func:`main` runs, in order.
+BENCHMARKS = [bench_trim]
+
+
+def main() -> int:
+    """Run every benchmark and print one table of medians, ratios and targets."""
+    rows = [row for bench in BENCHMARKS for row in bench()]
+    header = f"{'what':44s} {'median':>10s}  {'baseline':32s} {'median':>10s} {'ratio':>7s} {'target':>9s}"
+    print(header)
+    print("-" * len(header))
+    for what, t, base, t_base, target in rows:
+        ratio = f"{t / t_base:7.3f}" if np.isfinite(t_base) else " " * 7
+        tgt = f"{t / target:6.2f}x" if np.isfinite(target) else ""
+        base_t = f"{t_base * 1e3:8.3f}ms" if np.isfinite(t_base) else ""
+        print(f"{what:44s} {t * 1e3:8.3f}ms  {base:32s} {base_t:>10s} {ratio} {tgt:>9s}")
+    print("ratio = median / baseline median (this run); target column = median / target (≤ 1 meets it)")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
