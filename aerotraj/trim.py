@@ -285,6 +285,9 @@ class TrimPoint:
         Names of the active limits (``"alpha_max"``, ``"de_max"``, ``"T_min"``, ...).
     achievable : condition or None
         The nearest condition within the limits when ``status == "limited"``.
+    _z : numpy.ndarray
+        The unknowns in solver order (internal: warm starts and sensitivities; read
+        them by name with :attr:`unknowns`).
     """
 
     model: Model
@@ -581,7 +584,7 @@ class _TrimProblem:
                             f"({', '.join(self.model.parameter_names)})")
         Gz, Gc, Qz, Qc = (np.asarray(m) for m in self._sens(z, np.r_[condition.vector(), p]))
         dz = -np.linalg.solve(Gz, Gc[:, col])
-        return dict(zip(self.result_names, Qz @ dz + Qc[:, col]))
+        return dict(zip(self.result_names, (Qz @ dz + Qc[:, col]).tolist()))
 
 
 # ------------------------------------------------------------------------------------------
@@ -674,7 +677,8 @@ def trim(model: Model, condition, *, guess=None, limits: Limits | None = None, p
 
     Examples
     --------
-    >>> from aerotraj.models.aircraft import aircraft_model        # doctest: +SKIP
+    >>> import math
+    >>> from aerotraj.models.aircraft import aircraft_model
     >>> point = trim(aircraft_model("navion"), Level(V=176.0, h=0.0))
     >>> round(math.degrees(point["alpha"]), 4), round(point["T"], 1)
     (-0.057, 336.6)
@@ -714,11 +718,11 @@ def _point(problem, condition, z, cp, limits, success, status, message, stats, l
            achievable=None, post=None) -> TrimPoint:
     model = problem.model
     x, u, y, r, _ = _evaluate(problem, z, cp) if post is None else post
-    return TrimPoint(model=model, condition=condition, x=dict(zip(model.state_names, x)),
-                     u=dict(zip(model.control_names, u)),
-                     p=dict(zip(model.parameter_names, cp[len(CONDITION_ENTRIES):])),
-                     outputs=dict(zip(model.output_names, y)), psi_dot=float(z[4]),
-                     residuals=dict(zip(problem.residual_names, r)), success=success, status=status,
+    return TrimPoint(model=model, condition=condition, x=dict(zip(model.state_names, x.tolist())),
+                     u=dict(zip(model.control_names, u.tolist())),
+                     p=dict(zip(model.parameter_names, cp[len(CONDITION_ENTRIES):].tolist())),
+                     outputs=dict(zip(model.output_names, y.tolist())), psi_dot=float(z[4]),
+                     residuals=dict(zip(problem.residual_names, r.tolist())), success=success, status=status,
                      message=message, stats=stats, limits=limits, limiting=tuple(limiting),
                      achievable=achievable, _z=z)
 

@@ -163,8 +163,18 @@ def test_sweep_warm_starts_and_matches_cold_trims(navion):
     assert np.all(np.diff(sweep.values("T")) > 0)
 
 
-def _central(f, x0, step):
-    return (f(x0 + step) - f(x0 - step)) / (2 * step)
+def test_altitude_sweep_with_the_standard_atmosphere():
+    atmo = aircraft_model(NAVION, density="atmosphere")
+    heights = np.linspace(0.0, 15_000.0, 16)
+    sweep = trim_sweep(atmo, [Level(150.0, h) for h in heights])
+    assert sweep.success.all()
+    np.testing.assert_array_equal(sweep.values("h"), heights)
+    assert np.all(np.diff(sweep.values("alpha")) > 0)                         # thinner air: more α
+    # at constant true airspeed the dynamic pressure falls with the density
+    np.testing.assert_allclose(sweep.values("qbar"), 0.5 * atmosphere.density(heights, "english") * 150.0**2,
+                               rtol=1e-12)
+    cold = trim(atmo, Level(150.0, heights[7]))
+    assert sweep[7]["T"] == pytest.approx(cold["T"], rel=1e-10)
 
 
 def test_sensitivities_match_finite_differences_of_re_trims(navion):
