@@ -468,8 +468,7 @@ class _TrimProblem:
                             f"{' or n' if kind == 'load_factor' else ''} the trim conditions use")
         self.model, self.kind = model, kind
         self.unknown_names = ATTITUDE_UNKNOWNS + model.control_names
-        nz, nu = len(self.unknown_names), model.nu
-        z, c = ca.SX.sym("z", nz), ca.SX.sym("c", len(CONDITION_ENTRIES))
+        z, c = ca.SX.sym("z", len(self.unknown_names)), ca.SX.sym("c", len(CONDITION_ENTRIES))
         alpha, beta_e, phi, theta, psi_dot = ca.vertsplit(z[:5])
         V, h, gamma, beta_c = c[0], c[1], c[2], c[3]
         u, v, w = frames.body_velocity(V, alpha, beta_e, "experimental")          # 7.1.13-15
@@ -483,7 +482,7 @@ class _TrimProblem:
         xdot = ca.substitute(model.rhs, ca.vertcat(model.x, model.u), ca.vertcat(x, controls))
         y = ca.substitute(model.y, ca.vertcat(model.x, model.u, model.s), ca.vertcat(x, controls, 0))
         out = dict(zip(model.output_names, ca.vertsplit(y)))
-        g = model["g"] if "g" in model.parameter_names else 1.0
+        g = model["g"]
         sin_gamma = -ca.mtimes(frames.body_to_earth(phi, theta, 0)[2, :], ca.vertcat(u, v, w)) / V
         var, entry = _KIND_EQUATION[kind]
         last = (out["n"] if var == "n" else z[self.unknown_names.index(var)]) - c[CONDITION_ENTRIES.index(entry)]
@@ -505,7 +504,10 @@ class _TrimProblem:
                                ca.vertcat(model.x, model.u, model.s), ca.vertcat(x, controls, 0))
         #: (x, u, y, G, guards) at the unknowns z: everything a TrimPoint needs, in one call
         self.post = ca.Function("trim_point", [z, cp], [x, controls, y, G, guards])
-        self.default_p = model.parameter_vector()
+        try:                  # the default parameter vector, checked once (None: some have no default)
+            self.default_p = model.parameter_vector()
+        except ModelInputError:
+            self.default_p = None
         self._nearest: dict[int, ca.Function] = {}
         self._sens: ca.Function | None = None
         self._bounds: dict[Limits, tuple] = {}
@@ -596,7 +598,7 @@ def _default_guess(problem: _TrimProblem, condition: _Condition, p: np.ndarray) 
     thrust a tenth of the weight plus W sin γ."""
     model = problem.model
     par = dict(zip(model.parameter_names, p))
-    W, g = par.get("W", 1.0), par.get("g", 9.80665)
+    W, g = par["W"], par["g"]
     c = dict(zip(CONDITION_ENTRIES, condition.vector()))
     kind = condition.kind
     if kind == "bank":
@@ -687,7 +689,7 @@ def trim(model: Model, condition, *, guess=None, limits: Limits | None = None, p
         raise TrimError(f"condition must be Level, Climb, Turn or Sideslip, got {type(condition).__name__}")
     problem = _problem(model, condition.kind)
     limits = _limits_of(model, limits)
-    pv = problem.default_p if p is None else model.parameter_vector(p)
+    pv = problem.default_p if p is None and problem.default_p is not None else model.parameter_vector(p)
     cp = np.r_[condition.vector(), pv]
     z0 = _initial(problem, condition, pv, guess)
     z = np.asarray(problem.newton(z0, cp)).ravel()
