@@ -201,13 +201,18 @@ def test_exact_jacobian_matches_closed_form_derivatives_with_z_wdot_and_m_wdot()
     u = dict(de=0.0, da=0.0, dr=0.0, T=T)
     xdot = model.derivatives(x, u)
     assert max(abs(xdot[k]) for k in "uvwpqr") < 1e-12          # it is a trim
-    A = np.asarray(ca.Function("A", [model.x, model.u, model.p], [ca.jacobian(model.rhs, model.x)])(
-        model.state_vector(x), model.control_vector(u), model.parameter_vector()))
     idx = [model.state_index(n) for n in ("u", "w", "q", "theta")]
-    expected = closed_form_longitudinal(data, V, T)
-    np.testing.assert_allclose(A[np.ix_(idx, idx)], expected, rtol=1e-11, atol=1e-13)
 
-    no_lag = closed_form_longitudinal(with_coefficients(data, Cm_alphadot=0.0), V, T)
+    def longitudinal_jacobian(m):
+        A = ca.Function("A", [m.x, m.u, m.p], [ca.jacobian(m.rhs, m.x)])
+        return np.asarray(A(m.state_vector(x), m.control_vector(u), m.parameter_vector()))[np.ix_(idx, idx)]
+
+    expected = closed_form_longitudinal(data, V, T)
+    np.testing.assert_allclose(longitudinal_jacobian(model), expected, rtol=1e-11, atol=1e-13)
+
+    lagless = with_coefficients(data, Cm_alphadot=0.0)
+    no_lag = longitudinal_jacobian(aircraft_model(lagless))
+    np.testing.assert_allclose(no_lag, closed_form_longitudinal(lagless, V, T), rtol=1e-11, atol=1e-13)
     sp, sp_no_lag = (max(np.linalg.eigvals(a), key=lambda z: abs(z)) for a in (expected, no_lag))
     assert abs(sp - sp_no_lag) / abs(sp) > 0.05                   # Cm_alphadot damps the short period
 
