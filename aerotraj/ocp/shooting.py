@@ -63,13 +63,13 @@ class ShootingSolver:
     rtol, atol : float
         CVODES tolerances.
     tol : float
-        Newton tolerance on the residuals.
+        Newton tolerance on the residuals (in their units, e.g. ft).
     method : {"adams", "bdf"}
         CVODES linear multistep method.
     """
 
     def __init__(self, problem: OptimalControlProblem, *, rtol: float = 1e-12, atol: float = 1e-12,
-                 tol: float = 1e-12, method: str = "adams"):
+                 tol: float = 1e-9, method: str = "adams"):
         problem.validate()
         m = problem.model
         if m.nu:
@@ -131,7 +131,13 @@ class ShootingSolver:
         D = np.array([float(data.get(n, self.problem.data_vars[n][2])) for n in self.data_names])
         P0 = np.array([float(guess.get(n, d.guess)) for n, d in self.problem.decisions.items()])
         tic = time.perf_counter()
-        root = np.asarray(self._rootfinder(P0, D)).reshape(-1)
+        try:
+            root = np.asarray(self._rootfinder(P0, D)).reshape(-1)
+        except RuntimeError as err:                # CVODES failed on an iterate (e.g. a guard crossed)
+            return ShootingResult(False, f"Newton (CVODES shooting) failed: the integration failed at an "
+                                         f"iterate ({str(err).splitlines()[-1]}); try another guess of "
+                                         f"{', '.join(self.decision_names)}", dict(zip(self.decision_names, P0)),
+                                  {}, {}, time.perf_counter() - tic)
         elapsed = time.perf_counter() - tic
         stats = self._rootfinder.stats()
         xf = np.asarray(self._final_state(root, D)).reshape(-1)

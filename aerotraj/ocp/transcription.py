@@ -24,23 +24,30 @@ from .guess import initial_guess
 from .problem import OptimalControlProblem, ProblemError
 from .solution import Solution
 
-__all__ = ["CollocationSolver", "IPOPT_DEFAULTS"]
+__all__ = ["CollocationSolver", "IPOPT_DEFAULTS", "IPOPT_WARM"]
 
-#: Ipopt options used unless overridden (quiet; exact Hessian; MUMPS is the only linear
-#: solver here). ``warm_start_*`` make a re-solve start from the previous primal-dual
-#: point; on a first solve the multipliers start at zero, the least-squares estimate of
-#: a feasibility problem.
+#: Ipopt options of every solve unless overridden (quiet; exact Hessian; MUMPS is the
+#: only linear solver here, and its scaling passes cost more than they give on these
+#: small, well-scaled KKT systems).
 IPOPT_DEFAULTS = {
     "print_level": 0,
     "sb": "yes",
     "hessian_approximation": "exact",
-    "mu_init": 1e-3,
+    "mumps_permuting_scaling": 0,
+    "mumps_scaling": 0,
+    "max_iter": 200,
+}
+
+#: Extra Ipopt options of a warm re-solve: start from the previous primal-dual point,
+#: barely pushed off its bounds, with a small barrier parameter.
+IPOPT_WARM = {
     "warm_start_init_point": "yes",
     "warm_start_bound_push": 1e-9,
     "warm_start_bound_frac": 1e-9,
+    "warm_start_slack_bound_push": 1e-9,
+    "warm_start_slack_bound_frac": 1e-9,
     "warm_start_mult_bound_push": 1e-9,
-    "bound_push": 1e-6,
-    "bound_frac": 1e-6,
+    "mu_init": 1e-9,
 }
 
 
@@ -120,9 +127,13 @@ class CollocationSolver:
         self._fixed_values = ca.Function("fixed_x0", [theta], [ca.vertcat(*[c.offset + c.lower for _, c in fixed])
                                                                if fixed else ca.SX(0, 1)])
         opts = {"print_time": False, "no_nlp_grad": True, "calc_lam_p": False, "ipopt.tol": float(tol)}
-        opts.update({f"ipopt.{k}": v for k, v in {**IPOPT_DEFAULTS, **dict(ipopt or {})}.items()})
+        user = dict(ipopt or {})
+        opts.update({f"ipopt.{k}": v for k, v in {**IPOPT_DEFAULTS, **user}.items()})
         self.options = opts
+        self._nlp = (nlp, derivatives)
         self._solver = ca.nlpsol("ocp", "ipopt", nlp, {**opts, **derivatives})
+        self._warm_options = {**opts, **{f"ipopt.{k}": v for k, v in {**IPOPT_WARM, **user}.items()}}
+        self._warm_solver = None
         self.last: Solution | None = None
 
     # -- construction helpers ----------------------------------------------------------
@@ -302,6 +313,13 @@ class CollocationSolver:
         return np.asarray(self._boundary[side](x, u, s, theta)).reshape(-1)
 
     # -- solve ----------------------------------------------------------------------------
+    def _warm(self):
+        """The warm-start solver: same NLP and derivative functions, created on first use."""
+        if self._warm_solver is None:
+            nlp, derivatives = self._nlp
+            self._warm_solver = ca.nlpsol("ocp_warm", "ipopt", nlp, {**self._warm_options, **derivatives})
+        return self._warm_solver
+
     def solve(self, data: Mapping | None = None, *, guess=None, bounds: Mapping | None = None,
               warm: bool = True) -> Solution:
         """Solve the NLP for the given data.
@@ -339,12 +357,14 @@ class CollocationSolver:
         args = {"p": p, "lbx": lbx, "ubx": ubx, "lbg": self._lbg, "ubg": self._ubg}
         if guess is None and warm and self.last is not None:
             args.update(x0=self.last.nlp["x"], lam_x0=self.last.nlp["lam_x"], lam_g0=self.last.nlp["lam_g"])
+            solver = self._warm()
         else:
             args["x0"] = initial_guess(self, guess, p)
+            solver = self._solver
         tic = time.perf_counter()
-        result = self._solver(**args)
+        result = solver(**args)
         elapsed = time.perf_counter() - tic
-        stats = self._solver.stats()
+        stats = solver.stats()
         nlp = {k: np.asarray(v).reshape(-1) for k, v in result.items()}
         self.last = Solution(self, nlp, stats, p, elapsed)
         return self.last

@@ -1,0 +1,328 @@
+"""Launch-angle problems of a projectile: hit a target, reach the farthest.
+
+The arrow of Example 7.3.4 (model 7.3.35) is written with downrange distance as the
+independent variable (7.3.37): the span is simply ``0 → R``, the target height is a
+final state condition and no free time is needed. Two optimal-control problems are
+built once each and re-solved for new data (range, height, launch speed, wind):
+
+* **target** — find the elevation θ0 with ``z_f(R) = −H``: a square NLP (one decision,
+  one final condition) whose two roots are the low and the high arc;
+* **maximum range** — maximise the span end ``R`` (a decision) subject to
+  ``z_f(R) = −H``; its optimum θ* separates the arcs and is the reachability check.
+
+The launch state: the arrow leaves the bow at ``V0`` relative to the ground along its
+axis, with no rotation (7.3.36), so its air-relative body velocity is that minus the
+wind in body axes, ``[u, w] = [V0, 0] − R_eb [V_wx, V_wz]`` (7.3.13, 7.1.1); a headwind
+``W_h > 0`` is ``V_wx = −W_h``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from .. import frames
+from ..models.projectile import ARROW_7_3_4, ProjectileCase
+from ..units import convert
+from .problem import OptimalControlProblem, ProblemError
+from .solution import Solution
+
+__all__ = ["ProjectileLaunch", "LaunchResult", "launch_state"]
+
+#: Elevation limits of a launch [rad]: the range-domain equations need θ0 inside (−90°, 90°).
+ELEVATION_LIMITS = (math.radians(-80.0), math.radians(89.5))
+
+
+def launch_state(V0, theta0, V_wx=0.0, V_wz=0.0) -> dict:
+    """Initial state of a projectile launched along its axis at ``V0`` relative to the ground.
+
+    Parameters
+    ----------
+    V0 : float or SX
+        Launch speed relative to the ground [ft/s].
+    theta0 : float or SX
+        Launch elevation [rad].
+    V_wx, V_wz : float or SX
+        Constant wind in Earth axes [ft/s] (7.3.14).
+
+    Returns
+    -------
+    dict
+        ``u, w`` (air-relative, 7.1.1 with 7.3.13), ``q = 0``, ``theta = theta0``.
+    """
+    R_eb = frames.earth_to_body(0.0, theta0, 0.0)
+    wind_x = R_eb[0, 0] * V_wx + R_eb[0, 2] * V_wz
+    wind_z = R_eb[2, 0] * V_wx + R_eb[2, 2] * V_wz
+    return {"u": V0 - wind_x, "w": -wind_z, "q": 0.0, "theta": theta0}
+
+
+@dataclass(frozen=True)
+class LaunchResult:
+    """Answer of a launch problem (radians and feet; convert at the edges).
+
+    Attributes
+    ----------
+    success : bool
+        A valid answer was found.
+    message : str
+        What happened; for an unreachable target, the maximum range and its angle.
+    elevation : float
+        Launch elevation θ0 [rad] (NaN on failure).
+    range : float
+        Downrange distance of the target or the maximum range [ft].
+    height : float
+        Height of the target above the launch point [ft].
+    time_of_flight : float
+        [s].
+    speed : float
+        Airspeed at the target [ft/s].
+    theta : float
+        Elevation angle of the arrow at the target [rad].
+    alpha : float
+        Angle of attack at the target [rad].
+    solution : Solution or None
+        The collocation solution (None when no NLP was solved for this answer).
+    max_range : tuple of float or None
+        ``(range [ft], elevation [rad])`` of the maximum range, when it was computed.
+    """
+
+    success: bool
+    message: str
+    elevation: float
+    range: float
+    height: float
+    time_of_flight: float = math.nan
+    speed: float = math.nan
+    theta: float = math.nan
+    alpha: float = math.nan
+    solution: Solution | None = field(default=None, repr=False)
+    max_range: tuple | None = None
+
+    def miss(self) -> float:
+        """Re-simulated vertical miss at the target range [ft] (CVODES, see Solution.verify)."""
+        if self.solution is None:
+            raise ValueError("no solution to verify: " + self.message)
+        return self.solution.verify().final_residuals["height"]
+
+
+class ProjectileLaunch:
+    """Launch-angle problems of a projectile, built once and re-solved.
+
+    Parameters
+    ----------
+    case : ProjectileCase
+        The projectile (default the arrow of Example 7.3.4, V0 = 210 ft/s).
+    intervals, degree, points
+        Collocation mesh of the range-domain problems (see
+        :class:`OptimalControlProblem`); the default, 6 intervals of 5 Legendre points,
+        meets the elevation to about 1e-9° at 100 yd.
+    time_intervals : int
+        Intervals of the time-domain (high-arc) problem.
+    ipopt : dict, optional
+        Extra Ipopt options.
+    """
+
+    def __init__(self, case: ProjectileCase = ARROW_7_3_4, *, intervals: int = 6, degree: int = 5,
+                 points: str = "legendre", time_intervals: int = 30, ipopt: dict | None = None):
+        self.case = case
+        self.time_model = case.model()
+        self.model = self.time_model.with_independent("x_f")
+        self._mesh = dict(intervals=intervals, degree=degree, points=points)
+        self._time_mesh = dict(intervals=time_intervals, degree=degree, points=points)
+        self._ipopt = ipopt
+        self._solvers: dict = {}
+        self._max_range_cache: dict = {}
+        self._last = None
+
+    # -- the problem statements --------------------------------------------------------
+    def _common(self, ocp: OptimalControlProblem):
+        H = ocp.data("H", 0.0, unit="ft", description="target height above the launch point")
+        V0 = ocp.data("V0", self.case.V0, unit="ft/s", description="launch speed relative to the ground")
+        theta0 = ocp.parameter("theta0", guess=0.1, lower=ELEVATION_LIMITS[0], upper=ELEVATION_LIMITS[1],
+                               unit="rad", description="launch elevation")
+        return H, V0, theta0
+
+    def statement(self, kind: str) -> OptimalControlProblem:
+        """The problem statement of ``kind``.
+
+        ``"target"``: range domain, span ``0 → R`` (data), final ``z_f = −H``.
+        ``"target_time"``: time domain, free final time ``T``, final ``x_f = R`` and
+        ``z_f = −H`` (used for the high arc, whose steep descent the range domain
+        resolves poorly: ``dx_f/dt → 0``).
+        ``"max_range"``: range domain, span ``0 → R`` with ``R`` a decision, maximised.
+        """
+        if kind == "target_time":
+            ocp = OptimalControlProblem(self.time_model, **self._time_mesh)
+            H, V0, theta0 = self._common(ocp)
+            R = ocp.data("R", 300.0, unit="ft", description="target range")
+            T = ocp.parameter("T", guess=2.0, lower=1e-3, upper=1e3, unit="s", description="time of flight")
+            ocp.span(0.0, T)
+            ocp.initial_state({**launch_state(V0, theta0, ocp["V_wx"], ocp["V_wz"]), "x_f": 0.0, "z_f": 0.0})
+            ocp.final("x_f", equals=R, name="range")
+            ocp.final("z_f", equals=-H, name="height")
+            return ocp
+        if kind not in ("target", "max_range"):
+            raise ProblemError(f"kind must be 'target', 'target_time' or 'max_range', got {kind!r}")
+        ocp = OptimalControlProblem(self.model, **self._mesh)
+        H, V0, theta0 = self._common(ocp)
+        if kind == "max_range":
+            R = ocp.parameter("R", guess=300.0, lower=1.0, upper=1e6, unit="ft", description="range")
+            ocp.maximize(terminal=R)
+        else:
+            R = ocp.data("R", 300.0, unit="ft", description="target range")
+        ocp.span(0.0, R)
+        ocp.initial_state({**launch_state(V0, theta0, ocp["V_wx"], ocp["V_wz"]), "t": 0.0, "z_f": 0.0})
+        ocp.final("z_f", equals=-H, name="height")
+        return ocp
+
+    def solver(self, kind: str):
+        """The built NLP of :meth:`statement` ``kind`` (built on first use, then reused)."""
+        if kind not in self._solvers:
+            self._solvers[kind] = self.statement(kind).build(ipopt=self._ipopt)
+        return self._solvers[kind]
+
+    # -- guesses ---------------------------------------------------------------------------
+    def vacuum_guess(self, theta0: float, V0: float, wind: float = 0.0, along: str = "x_f") -> dict:
+        """The vacuum flight of a launch at ``theta0`` as a guess, along range or time.
+
+        Range domain: ``t = x / (V0 cos θ0)``, ``z_f = −x tan θ0 + g x² / (2 V0² cos² θ0)``;
+        time domain: ``x_f = V0 cos θ0 t``, ``z_f = −V0 sin θ0 t + g t²/2``; θ along the
+        vacuum flight path, u the vacuum airspeed, w = q = 0.
+        """
+        g = self.case.g
+        vx, vz0 = V0 * math.cos(theta0), V0 * math.sin(theta0)
+
+        def time(s):
+            return s / vx if along == "x_f" else s
+
+        def climb(s):
+            return vz0 - g * time(s)
+
+        guess = {"theta0": theta0, "u": lambda s: np.hypot(vx + wind, climb(s)), "w": 0.0, "q": 0.0,
+                 "z_f": lambda s: -vz0 * time(s) + 0.5 * g * time(s) ** 2,
+                 "theta": lambda s: np.arctan2(climb(s), vx)}
+        guess["t" if along == "x_f" else "x_f"] = (lambda s: s / vx) if along == "x_f" else (lambda s: vx * s)
+        return guess
+
+    @staticmethod
+    def vacuum_elevation(R: float, V0: float, g: float, arc: str) -> float:
+        """Vacuum elevation for range ``R`` on level ground: ½ asin(gR/V0²), or 90° minus it [rad]."""
+        low = 0.5 * math.asin(min(1.0, g * R / V0**2))
+        return low if arc == "low" else 0.5 * math.pi - low
+
+    # -- answers -----------------------------------------------------------------------------
+    def _data(self, height, speed, wind):
+        V0 = self.case.V0 if speed is None else float(speed)
+        for name, val in (("speed", V0), ("height", height), ("wind", wind)):
+            if not math.isfinite(val):
+                raise ProblemError(f"{name} must be finite, got {val}")
+        if not V0 > 0:
+            raise ProblemError(f"speed must be positive, got {V0} ft/s")
+        return {"H": float(height), "V0": V0, "V_wx": -float(wind)}
+
+    def max_range(self, *, height: float = 0.0, speed: float | None = None, wind: float = 0.0) -> LaunchResult:
+        """Launch angle of maximum range at a target height (level ground for ``height = 0``).
+
+        Parameters
+        ----------
+        height : float
+            Target height above the launch point [ft].
+        speed : float, optional
+            Launch speed relative to the ground [ft/s] (default the case's V0).
+        wind : float
+            Constant horizontal wind [ft/s], headwind positive.
+        """
+        data = self._data(height, speed, wind)
+        key = tuple(sorted(data.items()))
+        if key in self._max_range_cache:
+            return self._max_range_cache[key]
+        V0, g = data["V0"], self.case.g
+        theta_g = math.radians(40.0)
+        R_g = 0.5 * V0**2 / g * math.sin(2 * theta_g)
+        guess = {**self.vacuum_guess(theta_g, V0, wind), "R": R_g}
+        solver = self.solver("max_range")
+        sol = solver.solve(data, guess=guess if solver.last is None else None)
+        if not sol.success:                                       # a poor warm start: start afresh
+            sol = solver.solve(data, guess=guess)
+        result = self._answer(sol, data, sol.parameters["R"], what="maximum range")
+        if result.success:
+            result = replace(result, max_range=(result.range, result.elevation))
+            self._max_range_cache[key] = result
+        return result
+
+    def elevation(self, range: float, *, height: float = 0.0, speed: float | None = None, wind: float = 0.0,
+                  arc: str = "low") -> LaunchResult:
+        """Launch elevation that puts the projectile at ``height`` at ``range``.
+
+        Parameters
+        ----------
+        range : float
+            Downrange distance of the target [ft], positive.
+        height : float
+            Target height above the launch point [ft].
+        speed : float, optional
+            Launch speed relative to the ground [ft/s].
+        wind : float
+            Constant horizontal wind [ft/s], headwind positive.
+        arc : {"low", "high"}
+            Below or above the angle of maximum range.
+
+        Returns
+        -------
+        LaunchResult
+            ``success=False`` with the maximum range and its angle when the target is
+            beyond reach.
+        """
+        if arc not in ("low", "high"):
+            raise ProblemError(f"arc must be 'low' or 'high', got {arc!r}")
+        if not (math.isfinite(range) and range > 0):
+            raise ProblemError(f"range must be a positive distance, got {range} ft")
+        data = self._data(height, speed, wind)
+        best = self.max_range(height=height, speed=speed, wind=wind)
+        if not best.success:
+            return replace(best, message=f"could not find the maximum range to pick the {arc} arc: "
+                                          f"{best.message}")
+        R_max, theta_max = best.max_range
+        if range > R_max:
+            return LaunchResult(False, f"target at {convert(range, 'ft', 'yd'):.2f} yd is beyond the maximum "
+                                       f"range {convert(R_max, 'ft', 'yd'):.2f} yd (reached at θ0 = "
+                                       f"{math.degrees(theta_max):.4f}°)", math.nan, range, height,
+                                max_range=best.max_range)
+        lo, hi = (ELEVATION_LIMITS[0], theta_max) if arc == "low" else (theta_max, ELEVATION_LIMITS[1])
+        margin = 0.1 * (hi - lo)
+        theta_g = min(max(self.vacuum_elevation(range, data["V0"], self.case.g, arc), lo + margin), hi - margin)
+        kind = "target" if arc == "low" else "target_time"
+        solver = self.solver(kind)
+        self._last = (kind, (lo, hi))
+        guess = self.vacuum_guess(theta_g, data["V0"], wind, along=solver.problem.model.independent.name)
+        if kind == "target_time":
+            guess["T"] = range / (data["V0"] * math.cos(theta_g))
+        sol = solver.solve({**data, "R": float(range)}, guess=guess, bounds={"theta0": (lo, hi)})
+        result = self._answer(sol, data, float(range), what=f"{arc}-arc elevation")
+        return replace(result, max_range=best.max_range)
+
+    def resolve(self, range: float, *, height: float = 0.0, speed: float | None = None,
+                wind: float = 0.0) -> LaunchResult:
+        """Re-solve the target NLP warm-started from its last solution (same arc bounds).
+
+        The parametric re-solve: no rebuild, no maximum-range check; use after
+        :meth:`elevation` for nearby targets.
+        """
+        if self._last is None:
+            raise ProblemError("resolve() needs a previous elevation() solve to start from")
+        kind, bounds = self._last
+        data = self._data(height, speed, wind)
+        sol = self.solver(kind).solve({**data, "R": float(range)}, bounds={"theta0": bounds})
+        return self._answer(sol, data, float(range), what="elevation")
+
+    def _answer(self, sol: Solution, data: dict, R: float, what: str) -> LaunchResult:
+        if not sol.success:
+            return LaunchResult(False, f"{what}: {sol.message}", math.nan, R, data["H"], solution=sol)
+        end = sol.trajectory.final
+        return LaunchResult(True, f"{what}: {sol.message}", sol.parameters["theta0"], R, data["H"],
+                            time_of_flight=end["t"], speed=end["V"], theta=end["theta"], alpha=end["alpha"],
+                            solution=sol)
+
+
