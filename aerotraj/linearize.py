@@ -28,7 +28,7 @@ from typing import Mapping, Sequence
 import casadi as ca
 import numpy as np
 
-from .model import Model, ModelInputError
+from .model import Model, ModelInputError, SingularityError
 from .modes import LATERAL_SIGNALS, LONGITUDINAL_SIGNALS, Mode, modal_analysis
 
 __all__ = ["LinearModel", "linearize", "central_differences", "LONGITUDINAL_STATES", "LATERAL_STATES",
@@ -284,7 +284,7 @@ class _Jacobians:
     B_fn: ca.Function
     C_fn: ca.Function
     D_fn: ca.Function
-    all_fn: ca.Function                 # (x, u, p, s) -> (f, A, B, C, D)
+    all_fn: ca.Function                 # (x, u, p, s) -> (f, A, B, C, D, guard values)
 
 
 _CACHE: "weakref.WeakKeyDictionary[Model, dict]" = weakref.WeakKeyDictionary()
@@ -317,8 +317,9 @@ def _jacobians(model: Model, outputs: tuple[str, ...] | None) -> _Jacobians:
         B_fn=ca.Function("B", xup, [B], names, ["B"]),
         C_fn=ca.Function("C", xup + [s], [C], names + ["s"], ["C"]),
         D_fn=ca.Function("D", xup + [s], [D], names + ["s"], ["D"]),
-        all_fn=ca.Function("linearization", xup + [s], [model.rhs, A, B, C, D], names + ["s"],
-                           ["xdot", "A", "B", "C", "D"]))
+        all_fn=ca.Function("linearization", xup + [s],
+                           [model.rhs, A, B, C, D, model.guard_function(x, u, p, s)], names + ["s"],
+                           ["xdot", "A", "B", "C", "D", "g"]))
     per_model[outputs] = jac
     return jac
 
@@ -385,10 +386,12 @@ def linearize(model, point=None, *, x=None, u=None, p=None, outputs: Sequence[st
         else:
             raise ModelInputError(f"linearize needs an aerotraj Model, got {type(model).__name__}")
     x0, u0, p0 = _point_vectors(model, point, x, u, p)
-    model.check(x0, u0, p0, s)
     outputs = None if outputs is None else tuple(outputs)
     jac = _jacobians(model, outputs)
-    xdot, A, B, C, D = (np.asarray(m) for m in jac.all_fn(x0, u0, p0, s))
+    xdot, A, B, C, D, g = (np.asarray(m) for m in jac.all_fn(x0, u0, p0, s))
+    for guard, value in zip(model.guards, g.reshape(-1)):       # as Model.check, in the same call
+        if not value > 0:
+            raise SingularityError(f"model {model.name!r}: {guard.message}")
     out_names = model.state_names if outputs is None else outputs
     return LinearModel(
         A=A, B=B, C=C, D=D, state_names=model.state_names, input_names=model.control_names,

@@ -8,7 +8,10 @@ ratio (no absolute timing is asserted anywhere):
   ``scipy.optimize.fsolve`` on the same nine trim equations (finite-difference
   Jacobian), each from the same default guess; target ≤ 2 ms;
 * a 100-point level-flight speed sweep, each point warm-started from its neighbour,
-  against 100 cold trims; target ≤ 100 ms.
+  against 100 cold trims; target ≤ 100 ms;
+* the exact linearization at the trim (CasADi AD, cached Jacobian Functions) against
+  central finite differences of the same model; target ≤ 1 ms; and the modal analysis
+  against a bare eigen-decomposition.
 
 Each ``bench_*`` function returns rows ``(what, median_s, baseline, baseline_s, target_s)``;
 :func:`main` prints them as one table.
@@ -79,8 +82,44 @@ def bench_trim(repeats: int = 200) -> list[tuple]:
     ]
 
 
+def bench_linearize(repeats: int = 200) -> list[tuple]:
+    """Exact linearization of the Navion at its level trim against central differences.
+
+    The baseline differentiates the same model's ``f`` by central differences, all
+    2(nx + nu) = 32 evaluations in one mapped CasADi call; the exact Jacobians come
+    from CasADi's algorithmic differentiation of the SX right-hand side, built once per
+    model (the first call) and cached. Timed are the whole :func:`linearize` (which also
+    converts the named point, checks the guards and evaluates xdot, C and D) and the two
+    Jacobian Functions alone. Also timed: the modal analysis (eigenvectors,
+    neutral-mode split, naming) against a bare ``numpy.linalg.eig`` of A.
+    """
+    from aerotraj.linearize import central_differences, linearize
+
+    model = aircraft_model("navion")
+    point = trim(model, Level(176.0, 0.0))
+    assert point.success, point.message
+    start = time.perf_counter()
+    lin = linearize(model, point)                     # builds and caches the Jacobian Functions
+    build = time.perf_counter() - start
+    A_fd, B_fd = central_differences(model, point)
+    scale = np.abs(lin.A).max()
+    deviation = max(np.abs(A_fd - lin.A).max(), np.abs(B_fd - lin.B).max()) / scale
+    x0, u0, p0 = lin.x0, lin.u0, lin.p0
+    exact, jacobians, fd = median_times([lambda: linearize(model, point),
+                                         lambda: (lin.A_fn(x0, u0, p0), lin.B_fn(x0, u0, p0)),
+                                         lambda: central_differences(model, point)], repeats)
+    modes, eig = median_times([lin.modes, lambda: np.linalg.eig(lin.A)], repeats)
+    return [
+        ("linearize: first call (builds the Jacobians)", build, "-", float("nan"), float("nan")),
+        ("linearize(): named A, B, C, D at the trim", exact, f"central differences ({deviation:.0e} off)",
+         fd, 1e-3),
+        ("exact A, B alone (the cached AD Functions)", jacobians, "central differences, same run", fd, 1e-3),
+        (f"modes: {len(lin.modes())} named modes of A", modes, "numpy.linalg.eig(A) alone", eig, float("nan")),
+    ]
+
+
 #: The benchmarks :func:`main` runs, in order.
-BENCHMARKS = [bench_trim]
+BENCHMARKS = [bench_trim, bench_linearize]
 
 
 def main() -> int:
