@@ -108,6 +108,13 @@ def save_casadi(lin: LinearModel, path) -> Path:
 
     Read it back with ``casadi.Function.load(path)``; the inputs are the full model's
     ``x, u, p, s``.
+
+    Parameters
+    ----------
+    lin : LinearModel
+        From :func:`aerotraj.linearize` (not read from a file).
+    path : str or Path
+        File to write (folders created).
     """
     _symbolic(lin, "save_casadi")
     x, u, p, s = lin.model.x, lin.model.u, lin.model.p, lin.model.s
@@ -125,7 +132,14 @@ _ARRAYS = ("A", "B", "C", "D", "x0", "u0", "p0", "xdot0")
 
 
 def save_npz(lin: LinearModel, path) -> Path:
-    """Write A, B, C, D, x0, u0, p0, xdot0 and the names and units to ``path`` (numpy ``.npz``)."""
+    """Write A, B, C, D, x0, u0, p0, xdot0 and the names and units of ``lin`` to ``path`` (``.npz``).
+
+    Parameters
+    ----------
+    lin : LinearModel
+    path : str or Path
+        File to write (folders created); read it back with :func:`load_npz`.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     arrays = {k: getattr(lin, k) for k in _ARRAYS}
@@ -138,7 +152,7 @@ def save_npz(lin: LinearModel, path) -> Path:
 
 
 def load_npz(path) -> LinearModel:
-    """Read a file written by :func:`save_npz` (numbers only: no symbolic Jacobians)."""
+    """Read the file ``path`` written by :func:`save_npz` (numbers only: no symbolic Jacobians)."""
     with np.load(Path(path), allow_pickle=False) as data:
         missing = [k for k in (*_ARRAYS, *_NAME_FIELDS) if k not in data.files]
         if missing:
@@ -183,7 +197,15 @@ def to_dict(lin: LinearModel, modes: bool = True) -> dict:
 
 
 def from_dict(data: dict, origin: str = "<dict>") -> LinearModel:
-    """A :class:`LinearModel` (numbers only) from :func:`to_dict` output; ``modes`` is ignored."""
+    """A :class:`LinearModel` (numbers only) from :func:`to_dict` output; ``modes`` is ignored.
+
+    Parameters
+    ----------
+    data : dict
+        The JSON object.
+    origin : str
+        Where it came from, for error messages.
+    """
     if data.get("format") != _JSON_FORMAT or data.get("version") != _JSON_VERSION:
         raise ValueError(f"{origin}: not an aerotraj linear model (format {_JSON_FORMAT!r} version "
                          f"{_JSON_VERSION}), got format {data.get('format')!r} version {data.get('version')!r}")
@@ -210,7 +232,7 @@ def from_dict(data: dict, origin: str = "<dict>") -> LinearModel:
 
 
 def save_json(lin: LinearModel, path, modes: bool = True) -> Path:
-    """Write :func:`to_dict` to ``path`` as JSON."""
+    """Write :func:`to_dict` of ``lin`` to ``path`` as strict JSON (``modes``: include the modes)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(to_dict(lin, modes=modes), indent=1, allow_nan=False) + "\n", encoding="utf-8")
@@ -218,7 +240,7 @@ def save_json(lin: LinearModel, path, modes: bool = True) -> Path:
 
 
 def load_json(path) -> LinearModel:
-    """Read a file written by :func:`save_json` (numbers only)."""
+    """Read the file ``path`` written by :func:`save_json` (numbers only)."""
     path = Path(path)
     return from_dict(json.loads(path.read_text(encoding="utf-8")), origin=str(path))
 
@@ -245,6 +267,12 @@ def save_matlab(lin: LinearModel, path) -> Path:
     Running the script defines ``A B C D``, ``x0 u0 p0 xdot0`` (columns),
     ``state_names`` etc. (cell arrays of char) and, if the function ``ss`` exists,
     ``sys = ss(A, B, C, D, 'StateName', ..., 'InputName', ..., 'OutputName', ...)``.
+
+    Parameters
+    ----------
+    lin : LinearModel
+    path : str or Path
+        The ``.m`` file to write (folders created).
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)

@@ -251,7 +251,7 @@ class LinearModel:
         rows = {s: self.C[self.output_names.index(s)] for s in wanted if s in self.output_names}
         model = self.model
         missing = [s for s in wanted if s not in rows and model is not None and s in model.output_names]
-        if missing and self.nx == model.nx:
+        if missing and self.state_names == model.state_names:
             h = model.function("attitude", missing)
             J = ca.Function("J", [model.x, model.u, model.p, model.s],
                             [ca.jacobian(ca.vertcat(*h(model.x, model.u, model.p, model.s)), model.x)])

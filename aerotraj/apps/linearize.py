@@ -60,7 +60,10 @@ def _formats(text: str) -> tuple[str, ...]:
 
 
 def add_arguments(parser: argparse.ArgumentParser, *, aircraft_default: str | None = None) -> None:
-    """Options of ``aerotraj linearize`` (see the module docstring)."""
+    """Add the options of ``aerotraj linearize`` (module docstring) to ``parser``.
+
+    ``aircraft_default`` makes AIRCRAFT optional with that default (the problem script).
+    """
     add_aircraft_arguments(parser, aircraft_default=aircraft_default)
     parser.add_argument("--outputs", type=_names, default=DEFAULT_OUTPUTS, metavar="NAMES",
                         help=f"comma-separated outputs for C and D: states, controls or model outputs "
@@ -121,6 +124,8 @@ def _maybe(value, fmt: str = "{:.4g}") -> str:
 def modes_table(modes, time_unit: str = "s") -> str:
     """The modes as a printed table: eigenvalue, wn, zeta, period, time to half / double amplitude.
 
+    Times are in ``time_unit``, the unit of the independent variable.
+
     A neutral mode whose shape is a generalised eigenvector (heading) is marked ``*``.
     """
     rows = []
@@ -156,7 +161,7 @@ def plot_modes(modes, path: Path, title: str = "") -> Path:
     """The eigenvalues in the complex plane, each mode labelled; a second panel zooms on the slow ones.
 
     Rays of constant damping ratio ζ are drawn faintly; the neutral modes sit at the
-    origin and are listed there.
+    origin and are listed there. Written to the PNG ``path`` under the figure ``title``.
     """
     import matplotlib
     matplotlib.use("Agg")
