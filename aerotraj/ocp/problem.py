@@ -374,14 +374,14 @@ class OptimalControlProblem:
                                f"[{self.model.independent.unit}]")
         known = [self.model.x, self.model.u, self.model.p, self.model.s,
                  *[d.symbol for d in self.decisions.values()], *[v[1] for v in self.data_vars.values()]]
-        known_set = {str(s) for s in ca.symvar(ca.vertcat(*known))}
+        known_set = {s.element_hash() for s in ca.symvar(ca.vertcat(*known))}
         exprs = [("span", ca.vertcat(self.start, self.end)), ("terminal cost", self.terminal_cost),
                  ("integral cost", self.integral_cost)]
         exprs += [(f"condition {c.name!r}", ca.vertcat(c.expr, c.offset))
                   for c in self.initial_conditions + self.final_conditions + self.path_bounds]
         for what, e in exprs:
             for s in ca.symvar(e):
-                if str(s) not in known_set:
+                if s.element_hash() not in known_set:
                     raise ProblemError(f"{what} uses the symbol {s} that belongs neither to the model "
                                        f"nor to this problem (made with another model?)")
 

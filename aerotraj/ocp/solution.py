@@ -180,6 +180,27 @@ class Solution:
                           descriptions={v.name: v.description for v in variables}, meta=meta,
                           interpolant=interpolant)
 
+    def resample(self, points: int = 201) -> Trajectory:
+        """The solution on a uniform grid of ``points`` values of the independent variable.
+
+        States come from the collocation polynomials, controls are piecewise constant,
+        outputs are evaluated from them: a smooth curve for plots and tables.
+        """
+        solver, prob = self.solver, self.solver.problem
+        m = prob.model
+        if not (isinstance(points, (int, np.integer)) and points >= 2):
+            raise ValueError(f"points must be an integer of at least 2, got {points!r}")
+        grid = np.linspace(self.start, self.end, int(points))
+        X, k = self._state_at(grid)
+        U = self._U[:, k]
+        Y = solver.outputs_at(X, U, self._theta, grid)
+        signals = {n: X[i] for i, n in enumerate(m.state_names)}
+        signals.update({n: U[i] for i, n in enumerate(m.control_names)})
+        signals.update({n: Y[i] for i, n in enumerate(m.output_names)})
+        base = self.trajectory
+        return Trajectory(m.independent.name, grid, signals, units=dict(base.units),
+                          descriptions=dict(base.descriptions), meta=dict(base.meta))
+
     def verify(self, *, rtol: float = 1e-10, atol: float = 1e-10) -> Verification:
         """Re-simulate the optimum with CVODES and measure the defect.
 

@@ -118,7 +118,6 @@ class CollocationSolver:
         self._lbx, self._ubx = self._variable_bounds(ncol)
         self.n_variables, self.n_constraints = nlp["x"].numel(), self._lbg.size
         self._shape = (len(self.decision_names), nx, ncol, nu, N)
-        self.outputs = m.h.map(ncol)
         self._guards = m.guard_function.map(ncol) if m.guards else None
         self._theta_to_p = ca.Function("model_p", [theta], [m.p])
         fixed = [(self._plain(c.expr), c) for c in problem.initial_conditions if c.lower == c.upper]
@@ -281,9 +280,10 @@ class CollocationSolver:
         """Model parameter vector from decisions and data ``theta``."""
         return np.asarray(self._theta_to_p(theta)).reshape(-1)
 
-    def outputs_at(self, Z, U_cols, theta, pts) -> np.ndarray:
-        """Model outputs at every state column, shape ``(ny, ncol)``."""
-        return np.asarray(self.outputs(Z, U_cols, self.model_p(theta), pts))
+    def outputs_at(self, X, U_cols, theta, pts) -> np.ndarray:
+        """Model outputs at state columns ``X`` (controls ``U_cols``, points ``pts``), shape ``(ny, n)``."""
+        h = self.problem.model.h
+        return np.asarray(h(X, U_cols, self.model_p(theta), np.reshape(pts, (1, -1)))).reshape(h.size1_out(0), -1)
 
     def violated_guard(self, Z, U, theta, end) -> str | None:
         """Message of the first model guard violated at a state column, or None."""
