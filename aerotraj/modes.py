@@ -368,26 +368,13 @@ def _signal_rows(names, signals) -> dict[str, np.ndarray]:
 
 
 def _scales(names, lam: complex, speed: float, x0) -> np.ndarray:
-    """Dimensionless weight of each state's component (module notes)."""
-    rate = abs(lam) or 1.0
-    out = np.empty(len(names))
-    for i, n in enumerate(names):
-        if n in _VELOCITIES:
-            out[i] = 1 / speed
-        elif n in _RATES:
-            out[i] = 1 / rate
-        elif n in _POSITIONS:
-            out[i] = rate / speed
-        elif n in QUATERNION_STATES:
-            out[i] = 2.0
-        elif n in _ANGLES:
-            out[i] = 1.0
-        else:
-            out[i] = 1 / max(1.0, abs(x0[i]))
-    return out
+    """Dimensionless weight of each state's component (module notes); other states relative to x0."""
+    return np.array([_signal_scale(n, lam, speed) if n in _SIGNALS else 2.0 if n in QUATERNION_STATES
+                     else 1 / max(1.0, abs(x0[i])) for i, n in enumerate(names)])
 
 
 def _signal_scale(signal: str, lam: complex, speed: float) -> float:
+    """Weight of a book signal: velocities 1/V, rates 1/|λ|, positions |λ|/V, angles 1."""
     rate = abs(lam) or 1.0
     if signal in _VELOCITIES:
         return 1 / speed
@@ -462,8 +449,6 @@ def _dynamic_name(kind: str, c: Mapping[str, float]) -> str:
     if lon == 0 and lat == 0:
         return kind
     if lon >= lat:
-        if kind == "aperiodic" and c.get("z_f", 0.0) >= max(c.get(s, 0.0) for s in LONGITUDINAL_SIGNALS):
-            return "height"
         pitching = c.get("w", 0.0) > c.get("u", 0.0)          # α rather than speed
         name = "short period" if pitching else "phugoid"
         return name if kind == "oscillatory" else f"{name} (aperiodic)"

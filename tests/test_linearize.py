@@ -413,3 +413,23 @@ def test_with_the_atmosphere_z_f_is_no_longer_neutral(navion_lin):
     drho_dh = (rho(5001.0) - rho(4999.0)) / 2.0
     # q̄ = ½ρV² constant: ΔV/V = −Δρ/(2ρ), with Δh = −Δz_f
     assert (shape["u"] / shape["z_f"]).real == pytest.approx(176.0 * drho_dh / (2 * rho(5000.0)), rel=1e-3)
+
+
+def test_constant_power_with_the_atmosphere_has_a_slow_real_height_root():
+    import dataclasses
+
+    from aerotraj.aero.aircraft_data import load_aircraft
+    from aerotraj.models.aircraft import aircraft_model
+    from aerotraj.trim import Level, trim
+    data = dataclasses.replace(load_aircraft("navion"), thrust_speed_exponent=-1.0)    # T_x ∝ 1/V
+    model = aircraft_model(data, density="atmosphere")
+    lin = linearize(model, trim(model, Level(V=176.0, h=5000.0)))
+    modes = {m.name: m for m in lin.modes()}
+    assert set(modes) == set(NAVION_ROOTS) | {"height", "heading", "position x_f", "position y_f"}
+    height = modes["height"]
+    assert height.kind == "aperiodic" and height.stable
+    assert height.wn < 0.01 * modes["phugoid"].wn
+    # the height root is the one the z_f coupling adds: without the z_f row and column it is gone
+    keep = [i for i, n in enumerate(lin.state_names) if n not in ("x_f", "y_f", "z_f")]
+    reduced = np.linalg.eigvals(lin.A[np.ix_(keep, keep)])
+    assert np.abs(reduced - height.eigenvalue).min() > 0.5 * height.wn
