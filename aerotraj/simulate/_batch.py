@@ -1,0 +1,165 @@
+"""Many flights at once: the compiled flow as a CasADi Function, and lockstep batches."""
+
+from __future__ import annotations
+
+from typing import Mapping
+
+import casadi as ca
+import numpy as np
+
+from ..model import Model, ModelInputError
+from ._compiled import Buffered, Options, system
+from ._errors import GuardViolation, SimulationError, cvodes_flag
+from ._run import parameters, span_of
+
+__all__ = ["flow_function", "simulate_batch"]
+
+
+def flow_function(model: Model, *, rtol: float = 1e-10, atol: float = 1e-10, max_steps: int = 100_000,
+                  method: str = "adams") -> ca.Function:
+    """The compiled flow of ``model``: ``(x0, u, p, s0, h) -> x(s0 + h)`` with CVODES.
+
+    The cached integrator :func:`~aerotraj.simulate.simulate` uses, as a CasADi
+    Function: differentiable (CVODES sensitivities) and mappable
+    (``flow_function(m).map(n, "thread", 2)`` runs n flights, each with its own error
+    control). The controls ``u`` are held constant over the step.
+
+    Parameters
+    ----------
+    model : Model
+        The model (open loop: its controls are the ``u`` input).
+    rtol, atol : float
+        CVODES tolerances.
+    max_steps : int
+        Maximum CVODES steps.
+    method : {"adams", "bdf"}
+        Linear multistep method.
+    """
+    return system(model, "open", None).flow(Options(rtol, atol, max_steps, method))
+
+
+def simulate_batch(model: Model, x0, *, p=None, span, rtol: float = 1e-10, atol: float = 1e-10,
+                   max_steps: int = 100_000, method: str = "adams") -> dict[str, np.ndarray]:
+    """Integrate many flights of one model over a common span, in lockstep, in one CVODES run.
+
+    For dispersion studies of models without controls — the arrow of Example 7.3.4 with
+    scattered launch speed and angle, integrated in range (7.3.37) to a fixed distance.
+    The flights' states are stacked into one ODE integrated by a single CVODES call
+    (Adams with functional iteration; BDF with Newton and a sparse block-diagonal
+    Jacobian), so the cost per flight is little more than its right-hand side. CVODES
+    then controls the root-mean-square of the local errors over all flights: flights of
+    similar behaviour are each as accurate as alone at the same tolerances, but an
+    outlier may be less accurate — check it with :func:`~aerotraj.simulate.simulate`.
+    Guards are checked at the start and the end of every flight.
+
+    Parameters
+    ----------
+    model : Model
+        A model without controls.
+    x0 : mapping of str to array_like, or array_like (n, nx)
+        Initial states: by name, each a scalar (shared) or an array over the n flights,
+        or a table with one row per flight and the states in model order.
+    p : mapping of str to float or array_like (n,), optional
+        Parameters, shared (scalar) or per flight; the defaults for the rest.
+    span : float or (float, float)
+        Final value of the independent variable (or ``(s0, s_end)``), the same for all.
+    rtol, atol, max_steps, method
+        As for :func:`~aerotraj.simulate.simulate`.
+
+    Returns
+    -------
+    dict of str to ndarray (n,)
+        Final states and outputs by name.
+
+    Raises
+    ------
+    ModelInputError
+        Malformed input (naming the argument) or a model with controls.
+    GuardViolation
+        A flight violates a guard of the model at the start or the end.
+    SimulationError
+        CVODES failed (one failing flight fails the batch: find it with ``simulate``).
+    """
+    if model.nu:
+        raise ModelInputError(f"simulate_batch: model {model.name!r} has controls {list(model.control_names)}; "
+                              f"batches are for models without controls (use simulate per flight)")
+    opts = Options(rtol, atol, max_steps, method)
+    X0 = _batch_states(model, x0)
+    n = X0.shape[1]
+    P = _batch_parameters(model, p, n)
+    s0, s1, _ = span_of(model, span, 2, None)
+    sys_ = system(model, "open", None)
+    check = sys_.cached(("batch_out", n), lambda: ca.Function(
+        "batch_out", [model.x, model.p, model.s], [ca.densify(ca.vertcat(model.y, *[g.expr for g in model.guards]))]
+    ).map(n, [False, False, True], [False]))
+
+    def checked(X, s, where):
+        vals = np.asarray(check(X, P, s)).reshape(-1, n)
+        bad = np.argwhere(~(vals[len(model.outputs):] > 0))
+        if bad.size:
+            i, k = bad[0]
+            raise GuardViolation(f"simulate_batch: flight {k} of model {model.name!r} at the {where}: "
+                                 f"{model.guards[i].message}", None, s, model.guards[i].name)
+        return vals[:len(model.outputs)]
+
+    checked(X0, s0, "start")
+    F = sys_.cached(("batch", n, opts), lambda: _lockstep(model, n, opts))
+    try:
+        XF = F(X0, (), np.concatenate([P.ravel(order="F"), [s0, s1 - s0]])).reshape(model.nx, n, order="F")
+    except RuntimeError as err:
+        raise SimulationError(f"simulate_batch: CVODES ({method}) failed with {cvodes_flag(err)} for the batch "
+                              f"of {n} flights of model {model.name!r}; run the suspect flights with simulate() "
+                              f"to see where and why") from None
+    Y = checked(XF, s1, "end")
+    return {**dict(zip(model.state_names, XF)), **dict(zip(model.output_names, Y))}
+
+
+def _lockstep(model: Model, n: int, opts: Options) -> Buffered:
+    """One CVODES integrator for n stacked copies of the model, time-scaled to τ ∈ [0, 1]."""
+    X, P = ca.MX.sym("X", model.nx * n), ca.MX.sym("P", model.np * n)
+    s0, length, tau = ca.MX.sym("s0"), ca.MX.sym("span"), ca.MX.sym("tau")
+    f = ca.Function("f", [model.x, model.p], [model.rhs]).map(n)
+    ode = length * ca.reshape(f(ca.reshape(X, model.nx, n), ca.reshape(P, model.np, n)), -1, 1)
+    extra = {"nonlinear_solver_iteration": "functional"} if opts.method == "adams" else {"linear_solver": "csparse"}
+    dae = {"x": X, "p": ca.vertcat(P, s0, length), "t": tau, "ode": ode}
+    return Buffered(ca.integrator("simulate_batch", "cvodes", dae, 0.0, [1.0], opts.cvodes(**extra)))
+
+
+def _batch_states(model: Model, x0) -> np.ndarray:
+    if isinstance(x0, Mapping):
+        unknown = [k for k in x0 if k not in model.state_names]
+        missing = [k for k in model.state_names if k not in x0]
+        if unknown or missing:
+            raise ModelInputError(f"x0: give every state of model {model.name!r} by name "
+                                  f"(unknown {unknown}, missing {missing})")
+        try:
+            cols = np.broadcast_arrays(*[np.asarray(x0[k], dtype=float) for k in model.state_names])
+        except ValueError:
+            raise ModelInputError("x0: the per-flight arrays have different lengths") from None
+        X0 = np.array([np.atleast_1d(c).reshape(-1) for c in cols])
+    else:
+        X0 = np.asarray(x0, dtype=float)
+        if X0.ndim != 2 or X0.shape[1] != model.nx:
+            raise ModelInputError(f"x0: expected a table (n, {model.nx}) with the states "
+                                  f"{', '.join(model.state_names)} in columns, got shape {X0.shape}")
+        X0 = X0.T
+    if not np.all(np.isfinite(X0)):
+        i, k = np.argwhere(~np.isfinite(X0))[0]
+        raise ModelInputError(f"x0: state {model.state_names[i]!r} of flight {k} is not finite ({X0[i, k]})")
+    return np.asfortranarray(X0)
+
+
+def _batch_parameters(model: Model, p, n: int) -> np.ndarray:
+    p = dict(p or {})
+    unknown = [k for k in p if k not in model.parameter_names]
+    if unknown:
+        raise ModelInputError(f"p: unknown parameter {unknown[0]!r}; known: {', '.join(model.parameter_names)}")
+    arrays = {k: np.asarray(v, dtype=float).reshape(-1) for k, v in p.items() if np.ndim(v) > 0}
+    P = np.repeat(parameters(model, {k: v for k, v in p.items() if k not in arrays})[:, None], n, axis=1)
+    if not np.all(np.isfinite(P)):
+        raise ModelInputError("p: the per-flight parameter values must be finite")
+    for k, v in arrays.items():
+        if v.size != n:
+            raise ModelInputError(f"p: {k!r} has {v.size} values for {n} flights")
+        P[model.parameter_names.index(k)] = v
+    return P

@@ -1,0 +1,426 @@
+""":func:`simulate`: one run of a model with CVODES, its events, its result or its failure."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Mapping, Sequence
+
+import numpy as np
+
+from ..events import Event, Stop, candidates, locate
+from ..model import Model, ModelInputError
+from ..trajectory import Trajectory
+from ._compiled import Buffered, Options, Post, System, system
+from ._controls import ControlLaw
+from ._errors import GuardViolation, SimulationError, cvodes_flag, hint
+
+__all__ = ["simulate"]
+
+
+def simulate(model: Model, x0, *, p=None, u=None, span=None, stop: Stop | Sequence[Stop] = (),
+             grid=200, rtol: float = 1e-10, atol: float = 1e-10, max_steps: int = 100_000,
+             method: str = "adams") -> Trajectory:
+    """Integrate ``model`` with CVODES from ``x0`` over ``span`` (or until a stop condition).
+
+    Parameters
+    ----------
+    model : Model
+        Any aerotraj model, in time or in another independent variable (e.g.
+        ``model.with_independent("x_f")``, 7.3.37–7.3.39).
+    x0 : mapping or sequence
+        Initial state, by name (every state) or in model order. A mapping may also
+        give the start value of the independent variable by its name (``"t"``, or
+        ``"x_f"`` for the range-domain model).
+    p : mapping or sequence, optional
+        Parameter values (the defaults for the rest).
+    u : optional
+        Controls: a mapping by name or a sequence (constant); a
+        :class:`~aerotraj.simulate.PiecewiseConstant`; or a feedback law — a CasADi
+        SX column (or a mapping of control name to SX) in the model's states,
+        parameters and independent variable (``model["theta"]``, ``model.s``), or a
+        callable ``u(s, x) -> such an expression`` where ``x`` maps state names to
+        their symbols.
+    span : float or (float, float)
+        Final value of the independent variable, or ``(s0, s_end)``; the start is 0
+        (or the value in ``x0``). With stop conditions it is the longest run searched.
+        May be left out when ``grid`` is an array: its ends are the span.
+    stop : Stop or sequence of Stop
+        Terminal conditions on states or outputs; the run ends at the first one,
+        located to integrator tolerance (not to the output grid).
+    grid : int or array_like
+        Number of output points evenly spread over the run (over ``[s0, s_stop]`` when
+        a stop fires), or an increasing array of output values inside the span (a
+        stopped run keeps the points before the stop and ends at the stop).
+    rtol, atol : float
+        CVODES relative and absolute tolerances.
+    max_steps : int
+        Maximum CVODES steps between two output points.
+    method : {"adams", "bdf"}
+        Linear multistep method (Adams for the non-stiff flight equations).
+
+    Returns
+    -------
+    Trajectory
+        States, controls and outputs (airspeed ``V``, angle of attack ``alpha``,
+        height ``h``, ...) on the output grid, with units and descriptions.
+        ``meta["stop"]`` is ``{"name", "signal", "value", "direction", "s"}`` of the stop
+        condition that ended the run (None if it ran to the end of the span),
+        ``meta["stats"]`` the integrator statistics; ``at(s)`` integrates from the
+        sample before ``s``, so it is as accurate as the samples.
+
+    Raises
+    ------
+    ModelInputError
+        Malformed input; the message names the argument (``x0``, ``p``, ``u``,
+        ``span``, ``grid``, ``stop``, ``rtol``, ``atol``, ``max_steps``, ``method``).
+    GuardViolation
+        A guard of the model was reached (a :class:`~aerotraj.model.SingularityError`
+        with the guard's message): gimbal lock at θ = ±90° in the Euler model, ``x_f``
+        no longer increasing in the range-domain model, ...
+    SimulationError
+        CVODES failed; the message says where and what to try, ``error.trajectory``
+        holds the run up to there and ``error.s_reached`` the point reached.
+
+    Examples
+    --------
+    >>> from aerotraj.models import ARROW_7_3_4
+    >>> arrow = ARROW_7_3_4.model().with_independent("x_f")
+    >>> traj = simulate(arrow, {**ARROW_7_3_4.initial_state(), "t": 0.0}, span=300.0)
+    >>> round(traj.final["t"], 4)
+    1.5741
+    """
+    if not isinstance(model, Model):
+        raise TypeError(f"simulate: model must be an aerotraj Model, got {type(model).__name__}")
+    opts = Options(rtol, atol, max_steps, method)
+    stops = (stop,) if isinstance(stop, Stop) else tuple(stop)
+    x0v, s0_x0 = initial_state(model, x0)
+    pv = parameters(model, p)
+    law = ControlLaw(model, u)
+    s0, s1, points = span_of(model, span, grid, s0_x0)
+    sys_ = system(model, law.key, law.law)
+    run = _Run(model, sys_, sys_.post(model, stops), opts, pv, law,
+               np.array([s.value for s in stops], dtype=float))
+    n = None if points is not None else int(grid)
+    samples = run.integrate(x0v, s0, s1, points, n)
+    vals = run.evaluate(samples)
+    hit = run.first_event(samples, vals)
+    if hit is None:
+        return run.trajectory(samples, vals, None)
+    if hit.event.kind == "guard":
+        run.guard_reached(samples, hit)
+    if points is not None:
+        return run.trajectory(samples.ending_at(hit.s, hit.x), None, hit)
+    again = run.integrate(x0v, s0, hit.s, None, n)
+    again.X[:, -1] = hit.x
+    return run.trajectory(again, None, hit)
+
+
+# --------------------------------------------------------------------------- inputs
+def initial_state(model: Model, x0):
+    """The state vector and, if ``x0`` names the independent variable, its start value."""
+    s0 = None
+    if isinstance(x0, Mapping) and model.independent.name in x0:
+        x0 = dict(x0)
+        s0 = _number(x0.pop(model.independent.name), f"x0: {model.independent.name!r} (the independent variable)")
+    try:
+        return model.state_vector(x0), s0
+    except ModelInputError as err:
+        raise ModelInputError(f"x0: {err}") from None
+
+
+def parameters(model: Model, p) -> np.ndarray:
+    """The parameter vector (defaults overridden by ``p``), errors naming ``p``."""
+    try:
+        return model.parameter_vector(p)
+    except ModelInputError as err:
+        raise ModelInputError(f"p: {err}") from None
+
+
+def _number(value, what: str) -> float:
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        raise ModelInputError(f"{what} must be a number, got {value!r}") from None
+    if not math.isfinite(value):
+        raise ModelInputError(f"{what} must be finite, got {value}")
+    return value
+
+
+def span_of(model: Model, span, grid, s0_x0):
+    """``(s0, s1, points)``: the run and the explicit output points (None for ``grid=n``)."""
+    indep = model.independent
+    points = None
+    if isinstance(grid, (int, np.integer)) and not isinstance(grid, bool):
+        if grid < 2:
+            raise ModelInputError(f"grid: at least 2 output points are needed, got {grid}")
+    else:
+        try:
+            points = np.asarray(grid, dtype=float).reshape(-1)
+        except (TypeError, ValueError):
+            points = np.zeros(0)
+        if points.size == 0 or not np.all(np.isfinite(points)) or np.any(np.diff(points) <= 0):
+            raise ModelInputError(f"grid: give a number of points or a finite, strictly increasing array of "
+                                  f"{indep.name} values, got {grid!r}")
+    if span is None:
+        if points is None:
+            raise ModelInputError(f"span: give the final value of {indep.name} [{indep.unit}] "
+                                  f"({indep.description}); with stop conditions, the longest run to search")
+        s0, s1 = (points[0] if s0_x0 is None else s0_x0), points[-1]
+    else:
+        ends = np.atleast_1d(np.asarray(span, dtype=object))
+        if ends.ndim != 1 or ends.size not in (1, 2):
+            raise ModelInputError(f"span: give s_end or (s0, s_end), got {span!r}")
+        s1 = _number(ends[-1], "span: the final value")
+        s0 = _number(ends[0], "span: the start") if ends.size == 2 else (0.0 if s0_x0 is None else s0_x0)
+        if ends.size == 2 and s0_x0 is not None and s0_x0 != s0:
+            raise ModelInputError(f"span starts at {s0:g} but x0 gives {indep.name} = {s0_x0:g}; give it once")
+    s0, s1 = float(s0), float(s1)
+    if not s1 > s0:
+        raise ModelInputError(f"span: the run from {indep.name} = {s0:g} to {s1:g} is empty or backwards; "
+                              f"the final value must be greater than the start")
+    if points is not None and (points[0] < s0 or points[-1] > s1):
+        raise ModelInputError(f"grid: the points {points[0]:g} .. {points[-1]:g} leave the span "
+                              f"[{s0:g}, {s1:g}] of {indep.name}")
+    return s0, s1, points
+
+
+# --------------------------------------------------------------------------- samples
+@dataclass
+class _Samples:
+    """The integrator's points: grid ``S`` (K+1,), states ``X`` (nx, K+1), open-loop controls
+    on each interval ``U`` (nu, K) and the indices ``out`` of the output points in ``S``."""
+
+    S: np.ndarray
+    X: np.ndarray
+    U: np.ndarray
+    out: np.ndarray
+
+    def at_points(self) -> np.ndarray:
+        """Controls at the points: those of the interval starting there (the last: the last)."""
+        return np.concatenate([self.U, self.U[:, -1:]], axis=1) if self.U.shape[1] else self.U[:, :0]
+
+    def before(self, s: float) -> "_Samples":
+        """The points strictly before ``s``."""
+        keep = int(np.searchsorted(self.S, s, side="left"))
+        return _Samples(self.S[:keep], self.X[:, :keep], self.U[:, :keep], self.out[self.out < keep])
+
+    def ending_at(self, s: float, x: np.ndarray) -> "_Samples":
+        """The points before ``s``, then ``(s, x)`` as the last output point."""
+        head = self.before(s)
+        k = head.S.size
+        return _Samples(np.append(head.S, s), np.column_stack([head.X, x]), self.U[:, :k], np.append(head.out, k))
+
+
+@dataclass(frozen=True)
+class _Hit:
+    """Where an event fired: the event, the independent variable and the state there."""
+
+    event: Event
+    s: float
+    x: np.ndarray
+
+
+_EVEN: dict[int, tuple] = {}
+
+
+def _even(n: int) -> tuple:
+    """``n`` evenly spaced τ in [0, 1] (the same tuple every time: integrators are cached on it)."""
+    if n not in _EVEN:
+        _EVEN[n] = tuple(np.linspace(0.0, 1.0, n).tolist())
+    return _EVEN[n]
+
+
+# --------------------------------------------------------------------------- the run
+class _Run:
+    """One call of :func:`simulate`: integrate, find events, build the result."""
+
+    def __init__(self, model: Model, sys_: System, post: Post, opts: Options, p: np.ndarray,
+                 law: ControlLaw, values: np.ndarray):
+        self.model, self.system, self.post, self.opts = model, sys_, post, opts
+        self.p, self.law, self.values = p, law, values
+        self.stats = {"integrator_calls": 0, "steps": 0, "rhs_evaluations": 0, "event_probes": 0}
+
+    # -- integration -----------------------------------------------------------------
+    def integrate(self, x0, s0: float, s1: float, points, n) -> _Samples:
+        """Integrate from ``(s0, x0)`` to ``s1``, outputs at ``points`` (or ``n`` even ones)."""
+        breaks = self.law.breaks
+        inner = breaks[(breaks > s0) & (breaks < s1)] if breaks is not None else np.zeros(0)
+        if points is None and inner.size == 0:
+            taus = _even(n)
+            S = s0 + np.asarray(taus) * (s1 - s0)
+            S[-1] = s1
+            out = np.arange(n)
+        else:
+            pts = np.linspace(s0, s1, n) if points is None else points
+            S = np.unique(np.concatenate([[s0], pts, inner, [s1]]))
+            out = np.searchsorted(S, pts)
+            taus = tuple(((S - s0) / (s1 - s0)).tolist())
+        U = self.law.on(S)
+        F = self.system.integrator(taus, self.opts)
+        try:
+            X = F(x0, (), np.concatenate([self.p, [s0, s1 - s0]]), np.concatenate([U[:, :1], U], axis=1))
+        except RuntimeError as err:
+            self._failed(err, x0, S, U)
+        self._count(F)
+        return _Samples(S, X, U, out)
+
+    def _count(self, F: Buffered) -> None:
+        stats = F.stats()
+        self.stats["integrator_calls"] += 1
+        self.stats["steps"] += int(stats.get("nsteps", 0))
+        self.stats["rhs_evaluations"] += int(stats.get("nfevals", 0))
+
+    def evaluate(self, samples: _Samples, columns=None) -> np.ndarray:
+        """Controls, outputs, events and rates at the points (or the given columns)."""
+        cols = slice(None) if columns is None else columns
+        return self.post(samples.X[:, cols], samples.at_points()[:, cols], self.p, samples.S[cols], self.values)
+
+    def _at(self, x, u, s) -> np.ndarray:
+        """:meth:`evaluate` at one point, a column."""
+        return self.post(x[:, None], np.reshape(u, (-1, 1)), self.p, np.array([s]), self.values)
+
+    # -- events ------------------------------------------------------------------------
+    def _check_initial_guards(self, e0: np.ndarray, s0: float) -> None:
+        for j, event in enumerate(self.post.events):
+            if event.kind == "guard" and not e0[j] > 0:
+                raise GuardViolation(f"model {self.model.name!r} at the initial state: {event.message}",
+                                     None, s0, event.name)
+
+    def first_event(self, samples: _Samples, vals: np.ndarray) -> _Hit | None:
+        """The first stop or guard along the run, located on the integrator (see :mod:`aerotraj.events`)."""
+        events = self.post.events
+        if not events:
+            return None
+        _, _, e, r = self.post.split(vals)
+        self._check_initial_guards(e[:, 0], float(samples.S[0]))
+        if self.law.breaks is None:
+            e_end, r_end = e[:, 1:], r[:, 1:]
+        else:                                       # each interval's end, with that interval's controls
+            _, _, e_end, r_end = self.post.split(
+                self.post(samples.X[:, 1:], samples.U, self.p, samples.S[1:], self.values))
+        found, current = [], None
+        for c in candidates(e[:, :-1], e_end, r[:, :-1], r_end, [ev.direction for ev in events]):
+            if found and c.interval != current:
+                break
+            current = c.interval
+            k, j, sign = c.interval, c.event, c.sign
+            S, X, U = samples.S, samples.X, samples.U
+
+            def evaluate(h, k=k, j=j, sign=sign):
+                self.stats["event_probes"] += 1
+                x = self.system.advance(X[:, k], U[:, k], self.p, S[k], h, self.opts)
+                _, _, ee, rr = self.post.split(self._at(x, U[:, k], S[k] + h))
+                return sign * float(ee[j, 0]), sign * float(rr[j, 0]), x
+
+            length = S[k + 1] - S[k]
+            located = locate(evaluate, length, (sign * e[j, k], sign * r[j, k]),
+                             (sign * e_end[j, k], sign * r_end[j, k], X[:, k + 1]), c.crossing,
+                             tol=1e-12 * max(abs(S[k]), abs(S[k + 1]), length))
+            if located is not None:
+                found.append(_Hit(events[j], float(S[k] + located[0]), located[1]))
+        return min(found, key=lambda hit: hit.s) if found else None
+
+    def guard_reached(self, samples: _Samples, hit: _Hit):
+        """Raise :class:`GuardViolation` for a guard located at ``hit``."""
+        indep = self.model.independent
+        head = samples.before(hit.s)
+        raise GuardViolation(f"model {self.model.name!r}: {hit.event.message} (reached at {indep.name} = "
+                             f"{hit.s:.10g} {indep.unit})",
+                             self.trajectory(head, None, None, partial=True) if head.out.size else None,
+                             hit.s, hit.event.name)
+
+    # -- result --------------------------------------------------------------------------
+    def trajectory(self, samples: _Samples, vals: np.ndarray | None, hit: _Hit | None,
+                   partial: bool = False) -> Trajectory:
+        """The trajectory at the output points (``vals``: the evaluation at all points, if known)."""
+        m, out = self.model, samples.out
+        vals = self.evaluate(samples, out) if vals is None else vals[:, out]
+        u_act, y, _, _ = self.post.split(vals)
+        X = samples.X[:, out]
+        if not partial:
+            self._check_finite(samples, X, y)
+        signals = dict(zip(m.state_names, X))
+        signals.update(zip(m.control_names, u_act))
+        signals.update(zip(m.output_names, y))
+        variables = (m.independent, *m.states, *m.controls, *m.outputs)
+        stop = None if hit is None else {"name": hit.event.stop.name, "signal": hit.event.stop.signal,
+                                         "value": hit.event.stop.value, "direction": hit.event.stop.direction,
+                                         "s": hit.s}
+        meta = {"model": m.name, "solver": "cvodes", "method": self.opts.method, "rtol": self.opts.rtol,
+                "atol": self.opts.atol, "stop": stop, "parameters": dict(zip(m.parameter_names, self.p.tolist())),
+                "stats": dict(self.stats)}
+        return Trajectory(m.independent.name, samples.S[out], signals,
+                          units={v.name: v.unit for v in variables},
+                          descriptions={v.name: v.description for v in variables}, meta=meta,
+                          interpolant=None if partial or samples.S.size < 2 else self._interpolant(samples))
+
+    def _check_finite(self, samples: _Samples, X, y) -> None:
+        bad = ~(np.all(np.isfinite(X), axis=0) & np.all(np.isfinite(y), axis=0))
+        if not bad.any():
+            return
+        i = int(np.argmax(bad))
+        names = self.model.state_names + self.model.output_names
+        which = [n for n, v in zip(names, np.concatenate([X[:, i], y[:, i]])) if not np.isfinite(v)]
+        s = float(samples.S[samples.out[i]])
+        head = samples.before(s)
+        raise SimulationError(f"simulate: {', '.join(which)} not finite at {self.model.independent.name} = "
+                              f"{s:.10g} (model {self.model.name!r}); the run up to there is in error.trajectory",
+                              self.trajectory(head, None, None, partial=True) if head.out.size else None, s)
+
+    def _interpolant(self, samples: _Samples):
+        """Values between samples, integrated from the sample before (CVODES accuracy)."""
+        S, X, U = samples.S, samples.X, samples.U
+        m = self.model
+        names = m.state_names + m.control_names + m.output_names
+
+        def interpolant(s):
+            k = int(np.clip(np.searchsorted(S, s, side="right") - 1, 0, S.size - 2))
+            x = X[:, k] if s == S[k] else self.system.advance(X[:, k], U[:, k], self.p, S[k], s - S[k], self.opts)
+            u_act, y, _, _ = self.post.split(self._at(x, U[:, k], s))
+            return dict(zip(names, np.concatenate([x, u_act[:, 0], y[:, 0]]).tolist()))
+
+        return interpolant
+
+    # -- failures ------------------------------------------------------------------------
+    def _failed(self, err: RuntimeError, x0, S, U):
+        """CVODES failed on the grid: find how far it gets, keep that part, say what to try."""
+        u0 = U[:, 0]
+        self._check_initial_guards(self.post.split(self._at(x0, u0, S[0]))[2][:, 0], float(S[0]))
+        flag = cvodes_flag(err)
+        xs, reached, k = [x0], [S[0]], 0
+        for k in range(S.size - 1):
+            try:
+                xs.append(self.system.advance(xs[-1], U[:, k], self.p, S[k], S[k + 1] - S[k], self.opts))
+                reached.append(S[k + 1])
+                continue
+            except RuntimeError:
+                pass
+            lo, hi, x_lo = 0.0, S[k + 1] - S[k], None
+            for _ in range(20):                         # how far into the interval CVODES gets
+                mid = 0.5 * (lo + hi)
+                try:
+                    x_lo, lo = self.system.advance(xs[-1], U[:, k], self.p, S[k], mid, self.opts), mid
+                except RuntimeError:
+                    hi = mid
+            if x_lo is not None:
+                xs.append(x_lo)
+                reached.append(S[k] + lo)
+            break
+        n = len(reached)
+        part = _Samples(np.array(reached), np.column_stack(xs), U[:, :n], np.arange(n))
+        s_reached, x_last, end = float(part.S[-1]), part.X[:, -1], float(S[min(k + 1, S.size - 1)])
+        traj = self.trajectory(part, None, None, partial=True)
+        indep = self.model.independent
+        _, _, e, r = self.post.split(self._at(x_last, U[:, min(k, U.shape[1] - 1)], s_reached))
+        for j, event in enumerate(self.post.events):    # a guard about to be reached where CVODES stalled
+            if event.kind == "guard" and e[j, 0] + r[j, 0] * (end - s_reached) <= 0:
+                raise GuardViolation(
+                    f"model {self.model.name!r}: {event.message} (CVODES stalled at {indep.name} = "
+                    f"{s_reached:.10g} {indep.unit} with guard {event.name!r} at {e[j, 0]:.3g}, going to zero)",
+                    traj, s_reached, event.name)
+        raise SimulationError(
+            f"simulate: CVODES ({self.opts.method}) failed with {flag} at {indep.name} ≈ {s_reached:.10g} "
+            f"{indep.unit} (model {self.model.name!r}): "
+            f"{hint(flag, self.opts.rtol, self.opts.atol, self.opts.max_steps)}. "
+            f"The run up to there is in error.trajectory.", traj, s_reached)
