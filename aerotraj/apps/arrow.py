@@ -1,0 +1,164 @@
+"""Example 7.3.4: the arrow 100 yd downrange — position, orientation, airspeed, and the book's plots.
+
+``aerotraj arrow [--V0 FT/S] [--theta0 DEG] [--range YD] [--points N] [--out DIR]``
+
+An arrow leaves the bow along its axis (α = 0, no rotation, 7.3.36) at ``--V0``
+(210 ft/s) and ``--theta0`` (5.0°); its longitudinal flight is 7.3.35 with the K0…K4 of
+Example 7.3.4. As the book suggests, the equations are integrated with the downrange
+distance as the independent variable (7.3.37–7.3.39), so the run ends exactly at
+``--range`` (100 yd) without guessing the time of flight; CVODES (Adams, rtol = atol =
+1e-10) does the integration.
+
+The app prints the state at the end of the range (time, height above the launch point,
+airspeed, elevation angle, angle of attack). With ``--out DIR`` it writes
+``result.json`` (``time_s``, ``height_in``, ``airspeed_ft_s``, ``theta_deg``,
+``alpha_deg`` at the end of the range, and the inputs), the trajectory as
+``arrow_7_3_4.csv`` (model units: ft, s, rad) and ``arrow_7_3_4.png`` with the book's
+four panels against downrange in yards.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+from dataclasses import replace
+
+from ..models import ARROW_7_3_4
+from ..simulate import simulate
+from ..trajectory import Trajectory
+from ..units import convert
+from ._common import (add_out_argument, finite_float, format_table, make_main, output_directory,
+                      positive_float, reports_errors, write_result)
+
+__all__ = ["add_arguments", "run", "main", "fly", "plot_panels", "PANELS", "DISPLAY_UNITS"]
+
+PROG = "aerotraj arrow"
+#: The four panels of Example 7.3.4 and their labels.
+PANELS = {"h": "height above launch", "V": "airspeed", "theta": "elevation angle θ", "alpha": "angle of attack α"}
+#: Display units of the panels and of the downrange axis.
+DISPLAY_UNITS = {"x_f": "yd", "h": "in", "V": "ft/s", "theta": "deg", "alpha": "deg"}
+_END_FORMAT = {"h": ".1f", "V": ".1f", "theta": ".2f", "alpha": ".3f"}
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Options of ``aerotraj arrow``."""
+    parser.add_argument("--V0", type=positive_float, default=ARROW_7_3_4.V0, metavar="FT/S",
+                        help=f"launch airspeed [ft/s] (default {ARROW_7_3_4.V0:g}, Example 7.3.4)")
+    parser.add_argument("--theta0", type=finite_float, default=math.degrees(ARROW_7_3_4.theta0), metavar="DEG",
+                        help="launch elevation angle [deg], between -90 and 90 (default 5.0)")
+    parser.add_argument("--range", dest="range_yd", type=positive_float, default=100.0, metavar="YD",
+                        help="downrange distance [yd] (default 100)")
+    parser.add_argument("--points", type=int, default=201, metavar="N",
+                        help="output points along the range, at least 2 (default 201)")
+    add_out_argument(parser, "arrow_7_3_4.csv and arrow_7_3_4.png")
+
+
+def fly(V0: float, theta0: float, range_ft: float, points: int = 201) -> Trajectory:
+    """The Example 7.3.4 arrow integrated in range (7.3.37–7.3.39) to ``range_ft``.
+
+    Parameters
+    ----------
+    V0 : float
+        Launch airspeed along the axis [ft/s].
+    theta0 : float
+        Launch elevation angle [rad].
+    range_ft : float
+        Downrange distance [ft].
+    points : int
+        Output points from the bow to ``range_ft``.
+
+    Returns
+    -------
+    Trajectory
+        Independent variable ``x_f`` [ft]; states ``u w q t z_f theta``; outputs ``V``,
+        ``alpha``, ``h``, ``gamma``.
+    """
+    case = replace(ARROW_7_3_4, V0=V0, theta0=theta0)
+    model = case.model().with_independent("x_f")
+    return simulate(model, {**case.initial_state(), "t": 0.0}, span=range_ft, grid=points)
+
+
+def result_record(traj: Trajectory, V0: float, theta0: float, range_yd: float) -> dict:
+    """The ``result.json`` record: the state at the end of the range, in display units."""
+    end = traj.final
+    return {
+        "time_s": end["t"],
+        "height_in": convert(end["h"], "ft", "in"),
+        "airspeed_ft_s": end["V"],
+        "theta_deg": math.degrees(end["theta"]),
+        "alpha_deg": math.degrees(end["alpha"]),
+        "range_yd": range_yd,
+        "V0_ft_s": V0,
+        "theta0_deg": math.degrees(theta0),
+    }
+
+
+def plot_panels(traj: Trajectory, path, title: str) -> None:
+    """The four panels of Example 7.3.4 against downrange in yards, saved to ``path``.
+
+    Parameters
+    ----------
+    traj : Trajectory
+        A flight with signals ``h``, ``V``, ``theta``, ``alpha`` and ``x_f`` (as the
+        independent variable or a signal).
+    path : str or path-like
+        PNG file to write.
+    title : str
+        Figure title.
+    """
+    import matplotlib.pyplot as plt
+
+    against = "x_f"
+    fig, axes = plt.subplots(2, 2, figsize=(10.0, 7.0), layout="constrained", sharex=True)
+    panels = list(PANELS)
+    traj.plot(panels, against=against, units=DISPLAY_UNITS, axes=axes.ravel(), color="C0", linewidth=1.8,
+              labels={**PANELS, "x_f": "downrange"})
+    x_end = convert(traj.final[against], "ft", "yd")
+    for ax, name in zip(axes.ravel(), panels):
+        y_end = convert(traj.final[name], traj.units[name], DISPLAY_UNITS[name])
+        ax.plot([x_end], [y_end], "o", color="C3", markersize=5, zorder=3)
+        ax.annotate(f"{y_end:{_END_FORMAT[name]}} {DISPLAY_UNITS[name]}", (x_end, y_end), textcoords="offset points",
+                    xytext=(-10, 0), ha="right", va="center", fontsize=9, color="C3",
+                    bbox={"boxstyle": "round,pad=0.2", "facecolor": "white", "edgecolor": "none", "alpha": 0.9})
+        ax.set_xlim(0.0, x_end)
+        if name in ("h", "alpha"):
+            ax.axhline(0.0, color="0.45", linewidth=0.8, zorder=1)
+    for ax in axes[0]:
+        ax.set_xlabel("")
+    fig.suptitle(title, fontsize=12)
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+
+
+@reports_errors(PROG)
+def run(args: argparse.Namespace) -> int:
+    """Fly the arrow, print the state at the end of the range, write the files with ``--out``."""
+    if args.points < 2:
+        raise ValueError(f"--points must be at least 2, got {args.points}")
+    if not -90.0 < args.theta0 < 90.0:
+        raise ValueError(f"--theta0 {args.theta0:g}: the elevation must be between -90 and 90 degrees for the "
+                         f"arrow to move downrange (7.3.37 needs x_f increasing)")
+    theta0 = math.radians(args.theta0)
+    traj = fly(args.V0, theta0, convert(args.range_yd, "yd", "ft"), args.points)
+    record = result_record(traj, args.V0, theta0, args.range_yd)
+    print(f"Example 7.3.4: arrow at {args.range_yd:g} yd downrange "
+          f"(V0 = {args.V0:g} ft/s, θ0 = {args.theta0:g}°, 7.3.35 integrated in range, 7.3.38)")
+    print(format_table(["quantity", "value"], [
+        ["time of flight [s]", f"{record['time_s']:.6f}"],
+        ["height above the launch point [in]", f"{record['height_in']:.4f}"],
+        ["airspeed [ft/s]", f"{record['airspeed_ft_s']:.4f}"],
+        ["elevation angle θ [deg]", f"{record['theta_deg']:.5f}"],
+        ["angle of attack α [deg]", f"{record['alpha_deg']:.6f}"],
+    ]))
+    if args.out is not None:
+        out = output_directory(args.out)
+        write_result(out, record)
+        traj.to_csv(out / "arrow_7_3_4.csv")
+        plot_panels(traj, out / "arrow_7_3_4.png",
+                    f"Example 7.3.4: arrow shot at {args.V0:g} ft/s, θ0 = {args.theta0:g}° "
+                    f"(Phillips 7.3.35 in range, CVODES)")
+        print(f"wrote {out / 'result.json'}, {out / 'arrow_7_3_4.csv'}, {out / 'arrow_7_3_4.png'}")
+    return 0
+
+
+main = make_main(add_arguments, run, prog="arrow_example_7_3_4.py", description=__doc__.splitlines()[0])
