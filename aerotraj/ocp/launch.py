@@ -118,6 +118,8 @@ class ProjectileLaunch:
         Collocation mesh of the range-domain problems (see
         :class:`OptimalControlProblem`); the default, 6 intervals of 5 Legendre points,
         meets the elevation to about 1e-9° at 100 yd.
+    range_intervals : int
+        Intervals of the maximum-range problem (about three times the 100-yd span).
     time_intervals : int
         Intervals of the time-domain (high-arc) problem.
     ipopt : dict, optional
@@ -125,11 +127,13 @@ class ProjectileLaunch:
     """
 
     def __init__(self, case: ProjectileCase = ARROW_7_3_4, *, intervals: int = 6, degree: int = 5,
-                 points: str = "legendre", time_intervals: int = 30, ipopt: dict | None = None):
+                 points: str = "legendre", range_intervals: int = 16, time_intervals: int = 30,
+                 ipopt: dict | None = None):
         self.case = case
         self.time_model = case.model()
         self.model = self.time_model.with_independent("x_f")
         self._mesh = dict(intervals=intervals, degree=degree, points=points)
+        self._range_mesh = dict(intervals=range_intervals, degree=degree, points=points)
         self._time_mesh = dict(intervals=time_intervals, degree=degree, points=points)
         self._ipopt = ipopt
         self._solvers: dict = {}
@@ -165,7 +169,7 @@ class ProjectileLaunch:
             return ocp
         if kind not in ("target", "max_range"):
             raise ProblemError(f"kind must be 'target', 'target_time' or 'max_range', got {kind!r}")
-        ocp = OptimalControlProblem(self.model, **self._mesh)
+        ocp = OptimalControlProblem(self.model, **(self._range_mesh if kind == "max_range" else self._mesh))
         H, V0, theta0 = self._common(ocp)
         if kind == "max_range":
             R = ocp.parameter("R", guess=300.0, lower=1.0, upper=1e6, unit="ft", description="range")
@@ -206,6 +210,26 @@ class ProjectileLaunch:
         guess["t" if along == "x_f" else "x_f"] = (lambda s: s / vx) if along == "x_f" else (lambda s: vx * s)
         return guess
 
+    def simulated_guess(self, theta0: float, data: dict) -> dict | None:
+        """Range-domain guess from a CVODES flight at ``theta0`` down to the target height.
+
+        Returns the states as interpolants along ``x_f`` with ``theta0`` and the range
+        ``R`` where the flight descends through ``H``, or None if it never does.
+        """
+        from ..simulate import Stop, simulate
+
+        x0 = {**launch_state(data["V0"], theta0, data["V_wx"]), "x_f": 0.0, "z_f": 0.0}
+        vacuum_time = 2.0 * data["V0"] / self.case.g          # longest vacuum flight: stops are found on
+        flight = simulate(self.time_model, x0, p={"V_wx": data["V_wx"]}, span=vacuum_time,   # the samples
+                          stop=Stop("h", data["H"], direction=-1), grid=400)
+        if flight.meta["stop"] is None:
+            return None
+        x = np.asarray(flight["x_f"])
+        guess = {n: (lambda s, y=np.asarray(flight[n]): np.interp(s, x, y))
+                 for n in self.model.state_names if n != "t"}
+        guess["t"] = lambda s: np.interp(s, x, flight.grid)
+        return {**guess, "theta0": theta0, "R": float(x[-1])}
+
     @staticmethod
     def vacuum_elevation(R: float, V0: float, g: float, arc: str) -> float:
         """Vacuum elevation for range ``R`` on level ground: ½ asin(gR/V0²), or 90° minus it [rad]."""
@@ -238,13 +262,14 @@ class ProjectileLaunch:
         key = tuple(sorted(data.items()))
         if key in self._max_range_cache:
             return self._max_range_cache[key]
-        V0, g = data["V0"], self.case.g
-        theta_g = math.radians(40.0)
-        R_g = 0.5 * V0**2 / g * math.sin(2 * theta_g)
-        guess = {**self.vacuum_guess(theta_g, V0, wind), "R": R_g}
         solver = self.solver("max_range")
-        sol = solver.solve(data, guess=guess if solver.last is None else None)
-        if not sol.success:                                       # a poor warm start: start afresh
+        sol = solver.solve(data) if solver.last is not None else None
+        if sol is None or not sol.success:                       # no (or a poor) warm start: simulate one
+            guess = self.simulated_guess(math.radians(40.0), data)
+            if guess is None:
+                return LaunchResult(False, f"the arrow launched at 40° does not come down to the target height "
+                                           f"{data['H']:.4g} ft (above its apex?): no range to maximise",
+                                    math.nan, math.nan, data["H"])
             sol = solver.solve(data, guess=guess)
         result = self._answer(sol, data, sol.parameters["R"], what="maximum range")
         if result.success:

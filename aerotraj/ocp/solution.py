@@ -216,26 +216,15 @@ class Solution:
             point (e.g. the miss distance at the target) and the largest state
             differences at the mesh points.
         """
-        from ..simulate import simulate
+        from ..simulate import PiecewiseConstant, simulate
 
         prob = self.solver.problem
         m = prob.model
         mesh = self.mesh
-        x0 = self._Z[:, 0]
-        p = self.model_parameters
-        if m.nu == 0:
-            sim = simulate(m, x0, p=p, span=(self.start, self.end), grid=mesh, rtol=rtol, atol=atol)
-            pieces = [sim]
-        else:                                            # one integration per control interval
-            pieces, x = [], x0
-            for k in range(prob.intervals):
-                u = dict(zip(m.control_names, self._U[:, k]))
-                piece = simulate(m, x, p=p, u=u, span=(mesh[k], mesh[k + 1]), grid=mesh[k:k + 2],
-                                 rtol=rtol, atol=atol)
-                pieces.append(piece)
-                x = np.array([piece.final[n] for n in m.state_names])
-            sim = _joined(pieces, m)
-        sim_mesh = np.array([[piece[n][0] for piece in pieces] + [pieces[-1][n][-1]] for n in m.state_names])
+        u = PiecewiseConstant(mesh, self._U.T) if m.nu else None
+        sim = simulate(m, self._Z[:, 0], p=self.model_parameters, u=u, span=(self.start, self.end), grid=mesh,
+                       rtol=rtol, atol=atol)
+        sim_mesh = np.array([sim[n] for n in m.state_names])
         ocp_mesh = self._Z[:, ::prob.scheme.degree + 1]
         errors = dict(zip(m.state_names, np.max(np.abs(sim_mesh - ocp_mesh), axis=1).tolist()))
         xf = sim_mesh[:, -1]
@@ -252,12 +241,3 @@ class Solution:
         return (f"<Solution success={self.success} {self.status!r} iterations={self.iterations} "
                 f"objective={self.objective:.10g} {params}>")
 
-
-def _joined(pieces, model) -> Trajectory:
-    """Concatenate per-interval simulations into one trajectory (shared points once)."""
-    first = pieces[0]
-    names = [n for n in first.names if n != first.independent]
-    grid = np.concatenate([pieces[0].grid] + [p.grid[1:] for p in pieces[1:]])
-    signals = {n: np.concatenate([pieces[0][n]] + [p[n][1:] for p in pieces[1:]]) for n in names}
-    return Trajectory(first.independent, grid, signals, units=dict(first.units),
-                      descriptions=dict(first.descriptions), meta=dict(first.meta))

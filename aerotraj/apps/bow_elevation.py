@@ -1,0 +1,132 @@
+"""Bow elevation that puts the Example 7.3.4 arrow on a target: direct collocation + Ipopt.
+
+``aerotraj bow-elevation [--range YD] [--target-height IN] [--speed FT/S] [--wind FT/S]
+[--arc low|high] [--out DIR]``
+
+The arrow (V0 = 210 ft/s, K0…K4 of Example 7.3.4) leaves the bow along its axis at
+``--speed`` relative to the ground; ``--wind`` is a constant horizontal wind, headwind
+positive. Both a low and a high arc reach a target inside the maximum range; the
+maximum-range problem is solved first and separates them. The answer is re-simulated
+with CVODES and the miss at the target range is printed. With ``--out`` the app writes
+``result.json`` and ``bow_elevation.png`` (height against downrange, and the four panels
+of Example 7.3.4: height, airspeed, elevation and angle of attack). A target beyond the
+maximum range ends with ``success: false`` and the maximum range and its angle.
+
+:func:`add_launch_arguments` and :func:`launch_data` are shared with ``max-range``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+from ..ocp.launch import LaunchResult, ProjectileLaunch
+from ..units import convert
+from ._common import (add_out_argument, finite_float, format_table, make_main, output_directory,
+                      positive_float, reports_errors, write_result)
+
+__all__ = ["add_arguments", "run", "main", "add_launch_arguments", "launch_data", "plot_flight"]
+
+PROG = "aerotraj bow-elevation"
+
+
+def add_launch_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--target-height``, ``--speed`` and ``--wind`` (shared with ``max-range``)."""
+    parser.add_argument("--target-height", type=finite_float, default=0.0, metavar="IN",
+                        help="target height above the launch point [in] (default 0)")
+    parser.add_argument("--speed", type=positive_float, default=None, metavar="FT/S",
+                        help="launch speed relative to the ground [ft/s] (default 210, Example 7.3.4)")
+    parser.add_argument("--wind", type=finite_float, default=0.0, metavar="FT/S",
+                        help="constant horizontal wind [ft/s], headwind positive (default 0)")
+
+
+def launch_data(args: argparse.Namespace) -> dict:
+    """Keyword arguments of :class:`ProjectileLaunch` methods from the parsed options (ft)."""
+    return {"height": convert(args.target_height, "in", "ft"), "speed": args.speed, "wind": args.wind}
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Options of ``aerotraj bow-elevation``."""
+    parser.add_argument("--range", type=positive_float, default=100.0, metavar="YD",
+                        help="downrange distance of the target [yd] (default 100)")
+    add_launch_arguments(parser)
+    parser.add_argument("--arc", choices=("low", "high"), default="low",
+                        help="low or high arc (default low)")
+    add_out_argument(parser, "bow_elevation.png")
+
+
+def _number(value: float):
+    return float(value) if math.isfinite(value) else None
+
+
+def result_json(result: LaunchResult, miss_ft: float) -> dict:
+    """The ``result.json`` record (degrees, seconds, ft/s, inches; ``null`` where no answer)."""
+    record = {
+        "success": bool(result.success),
+        "message": result.message,
+        "elevation_deg": _number(math.degrees(result.elevation)),
+        "time_of_flight_s": _number(result.time_of_flight),
+        "speed_ft_s": _number(result.speed),
+        "theta_deg": _number(math.degrees(result.theta)),
+        "alpha_deg": _number(math.degrees(result.alpha)),
+        "miss_in": _number(convert(miss_ft, "ft", "in")),
+        "range_yd": _number(convert(result.range, "ft", "yd")),
+        "target_height_in": _number(convert(result.height, "ft", "in")),
+    }
+    if result.max_range is not None:
+        record["max_range_yd"] = _number(convert(result.max_range[0], "ft", "yd"))
+        record["max_range_elevation_deg"] = _number(math.degrees(result.max_range[1]))
+    return record
+
+
+def plot_flight(result: LaunchResult, path, title: str) -> None:
+    """Height against downrange, then height, airspeed, elevation and α (Example 7.3.4 panels)."""
+    import matplotlib.pyplot as plt
+
+    traj = result.solution.resample(301)
+    units = {"x_f": "yd", "h": "in", "theta": "deg", "alpha": "deg", "V": "ft/s"}
+    fig, axes = plt.subplots(5, 1, figsize=(7.0, 11.0), layout="constrained",
+                             gridspec_kw={"height_ratios": [1.6, 1, 1, 1, 1]})
+    traj.plot(["h"], against="x_f", units={"x_f": "yd", "h": "ft"}, axes=axes[0], labels={"h": "height"},
+              color="C0")
+    axes[0].set_title(title)
+    axes[0].plot([convert(result.range, "ft", "yd")], [result.height], "rx", label="target")
+    axes[0].legend()
+    traj.plot(["h", "V", "theta", "alpha"], against="x_f", units=units, axes=axes[1:], color="C0",
+              labels={"h": "height", "V": "airspeed", "theta": "elevation angle", "alpha": "angle of attack"})
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+@reports_errors(PROG)
+def run(args: argparse.Namespace) -> int:
+    """Solve, verify, print, and write the result files; exit status 1 if no answer."""
+    launch = ProjectileLaunch()
+    R = convert(args.range, "yd", "ft")
+    result = launch.elevation(R, arc=args.arc, **launch_data(args))
+    miss = result.miss() if result.success else math.nan
+    record = result_json(result, miss)
+    if result.success:
+        print(f"bow elevation for a target {args.range:g} yd downrange, {args.target_height:g} in above the "
+              f"launch point ({args.arc} arc):")
+        print(format_table(["quantity", "value"], [
+            ["launch elevation θ0 [deg]", f"{record['elevation_deg']:.9f}"],
+            ["time of flight [s]", f"{record['time_of_flight_s']:.6f}"],
+            ["airspeed at the target [ft/s]", f"{record['speed_ft_s']:.4f}"],
+            ["elevation angle at the target [deg]", f"{record['theta_deg']:.4f}"],
+            ["angle of attack at the target [deg]", f"{record['alpha_deg']:.5f}"],
+            ["re-simulated miss (CVODES) [in]", f"{record['miss_in']:.3e}"],
+        ]))
+    else:
+        print(f"{PROG}: no answer: {result.message}")
+    if args.out is not None:
+        out = output_directory(args.out)
+        write_result(out, record)
+        if result.success:
+            plot_flight(result, out / "bow_elevation.png",
+                        f"arrow at {args.speed or launch.case.V0:g} ft/s, θ0 = {record['elevation_deg']:.4f}° "
+                        f"({args.arc} arc)")
+    return 0 if result.success else 1
+
+
+main = make_main(add_arguments, run, prog="bow_elevation.py", description=__doc__.splitlines()[0])

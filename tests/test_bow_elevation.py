@@ -1,0 +1,182 @@
+"""The main job: bow elevation for the Example 7.3.4 arrow (V0 = 210 ft/s, K0 = 0.00061,
+K1 = 0.0058, K2 = 0.00059 ft⁻¹, K3 = 0.0016 ft⁻², K4 = 0.0064 ft⁻¹) to hit a target.
+
+Checked against an independent CVODES shooting solution (Newton on θ0), the vacuum
+closed form, the convergence order of the collocation scheme, free final time in the
+time domain, and by re-simulating the answer.
+"""
+
+import json
+import math
+import runpy
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from aerotraj import cli
+from aerotraj.models.projectile import ProjectileCase
+from aerotraj.ocp.launch import ProjectileLaunch, launch_state
+from aerotraj.ocp.shooting import ShootingSolver
+
+G = 32.174
+R100 = 300.0                                    # 100 yd [ft]
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def launch():
+    return ProjectileLaunch()
+
+
+@pytest.fixture(scope="module")
+def shooting(launch):
+    """CVODES (rtol 1e-12) + Newton: range-domain (low arc) and time-domain (high arc) roots."""
+    low = ShootingSolver(launch.statement("target")).solve({"R": R100}, guess={"theta0": 0.12})
+    high = ShootingSolver(launch.statement("target_time")).solve(
+        {"R": R100}, guess={"theta0": math.radians(79.3), "T": 11.0})
+    assert low.success and high.success, (low.message, high.message)
+    return {"low": low.parameters["theta0"], "high": high.parameters["theta0"]}
+
+
+def test_low_arc_default_discretisation_matches_shooting_to_1e7_degree(launch, shooting):
+    res = launch.elevation(R100, arc="low")
+    assert res.success, res.message
+    err = math.degrees(res.elevation - shooting["low"])
+    print(f"low arc θ0 = {math.degrees(res.elevation):.10f}°, shooting {math.degrees(shooting['low']):.10f}°, "
+          f"difference {err:.2e}°")
+    assert abs(err) < 1e-7
+    assert 7.0 < math.degrees(res.elevation) < 7.4            # above the vacuum 6.31°: drag
+    assert res.time_of_flight == pytest.approx(1.5807, abs=1e-3)
+
+
+def test_high_arc_matches_shooting_to_1e6_degree(launch, shooting):
+    res = launch.elevation(R100, arc="high")
+    assert res.success, res.message
+    err = math.degrees(res.elevation - shooting["high"])
+    print(f"high arc θ0 = {math.degrees(res.elevation):.10f}°, difference {err:.2e}°")
+    assert abs(err) < 1e-6
+    assert res.elevation > res.max_range[1] and res.theta < -math.radians(70)   # comes down steeply
+
+
+def test_default_answer_resimulated_misses_by_less_than_a_millimetre(launch):
+    res = launch.elevation(R100)
+    miss = res.miss()
+    print(f"re-simulated miss at 100 yd: {miss * 304.8:.2e} mm")
+    assert abs(miss) < 0.001 / 0.3048
+    check = res.solution.verify()
+    assert max(check.state_errors.values()) < 1e-5          # collocation vs CVODES at the mesh points
+    assert check.state_errors["z_f"] < 1e-7
+
+
+def test_free_final_time_in_time_domain_gives_the_same_elevation(launch, shooting):
+    solver = launch.solver("target_time")
+    guess = {**launch.vacuum_guess(0.12, 210.0, along="t"), "T": 1.5}
+    sol = solver.solve({"R": R100}, guess=guess, bounds={"theta0": (0.0, 0.5)})
+    assert sol.success, sol.message
+    assert math.degrees(sol.parameters["theta0"] - shooting["low"]) == pytest.approx(0.0, abs=1e-7)
+    assert sol.parameters["T"] == pytest.approx(launch.elevation(R100).time_of_flight, abs=1e-8)
+
+
+def test_vacuum_elevations_are_the_closed_form():
+    vacuum = ProjectileLaunch(ProjectileCase(V0=210.0, theta0=0.0, K0=0, K1=0, K2=0, K3=0, K4=0))
+    low = 0.5 * math.asin(G * R100 / 210.0**2)
+    assert vacuum.elevation(R100, arc="low").elevation == pytest.approx(low, abs=1e-11)
+    assert vacuum.elevation(R100, arc="high").elevation == pytest.approx(0.5 * math.pi - low, abs=1e-10)
+    best = vacuum.max_range()
+    assert math.degrees(best.elevation) == pytest.approx(45.0, abs=1e-8)
+    assert best.range == pytest.approx(210.0**2 / G, rel=1e-10)
+
+
+@pytest.mark.parametrize("points,degree", [("legendre", 1), ("radau", 2), ("legendre", 2)])
+def test_error_falls_at_the_order_of_the_scheme(points, degree):
+    errors, reference = [], None
+    for N in (8, 16, 32):
+        L = ProjectileLaunch(intervals=N, degree=degree, points=points)
+        statement = L.statement("target")
+        if reference is None:
+            reference = ShootingSolver(statement).solve({"R": R100}, guess={"theta0": 0.12}).parameters["theta0"]
+        sol = statement.build().solve({"R": R100}, guess=L.vacuum_guess(0.12, 210.0))
+        errors.append(abs(sol.parameters["theta0"] - reference))
+    observed = math.log2(errors[-2] / errors[-1])
+    expected = statement.scheme.order
+    print(f"{points} d={degree}: errors {['%.2e' % e for e in errors]}, observed order {observed:.2f}, "
+          f"theoretical {expected}")
+    assert abs(observed - expected) < 0.5
+
+
+def test_unreachable_target_reports_the_maximum_range(launch):
+    res = launch.elevation(1200.0)                            # 400 yd at 210 ft/s
+    assert not res.success and math.isnan(res.elevation)
+    assert "beyond the maximum range 288.7" in res.message and "θ0 = 41.45" in res.message
+    assert res.max_range[0] == pytest.approx(866.2, abs=0.1)
+
+
+def test_headwind_needs_more_elevation_tailwind_less(launch):
+    still = launch.elevation(R100).elevation
+    head = launch.elevation(R100, wind=10.0).elevation
+    tail = launch.elevation(R100, wind=-10.0).elevation
+    assert head > still > tail
+
+
+def test_launch_state_is_ground_speed_along_the_axis():
+    state = launch_state(210.0, 0.3, V_wx=-10.0, V_wz=2.0)
+    ground_b = np.array([state["u"], state["w"]]) + np.array(
+        [-10.0 * math.cos(0.3) - 2.0 * math.sin(0.3), -10.0 * math.sin(0.3) + 2.0 * math.cos(0.3)])
+    np.testing.assert_allclose(ground_b, [210.0, 0.0], atol=1e-12)
+
+
+def test_warm_resolve_for_a_new_target_equals_a_cold_solve(launch):
+    launch.elevation(R100)
+    warm = launch.resolve(330.0, height=1.0)
+    cold = ProjectileLaunch().elevation(330.0, height=1.0)
+    assert warm.success and cold.success
+    assert warm.elevation == pytest.approx(cold.elevation, abs=1e-12)
+    assert warm.solution.iterations <= 4
+
+
+def test_bad_requests_name_the_field(launch):
+    from aerotraj.ocp import ProblemError
+
+    with pytest.raises(ProblemError, match="arc must be"):
+        launch.elevation(R100, arc="middle")
+    with pytest.raises(ProblemError, match="range must be a positive"):
+        launch.elevation(-5.0)
+    with pytest.raises(ProblemError, match="speed must be positive"):
+        launch.elevation(R100, speed=0.0)
+
+
+def test_command_writes_result_json_and_plot(tmp_path, capsys):
+    assert cli.main(["bow-elevation", "--out", str(tmp_path)]) == 0
+    printed = capsys.readouterr().out
+    assert "launch elevation" in printed and "miss" in printed
+    result = json.loads((tmp_path / "result.json").read_text())
+    for key in ("success", "message", "elevation_deg", "time_of_flight_s", "speed_ft_s", "theta_deg",
+                "alpha_deg", "miss_in"):
+        assert key in result
+    assert result["success"] and 7.0 < result["elevation_deg"] < 7.4
+    assert abs(result["miss_in"]) < 0.04
+    assert (tmp_path / "bow_elevation.png").stat().st_size > 10_000
+
+
+def test_script_unreachable_target_exits_1_with_message(tmp_path, monkeypatch, capsys):
+    monkeypatch.setattr(sys, "argv", ["bow_elevation.py", "--range", "400", "--out", str(tmp_path)])
+    with pytest.raises(SystemExit) as stop:
+        runpy.run_path(str(ROOT / "problems" / "bow_elevation.py"), run_name="__main__")
+    assert stop.value.code == 1
+    result = json.loads((tmp_path / "result.json").read_text())
+    assert result["success"] is False and result["elevation_deg"] is None
+    assert "beyond the maximum range" in result["message"] and result["max_range_yd"] == pytest.approx(288.72, abs=0.01)
+    assert "beyond the maximum range" in capsys.readouterr().out
+
+
+def test_script_high_arc_with_height_speed_and_wind(tmp_path, monkeypatch):
+    monkeypatch.setattr(sys, "argv", ["bow_elevation.py", "--range", "80", "--target-height", "24",
+                                      "--speed", "220", "--wind", "5", "--arc", "high", "--out", str(tmp_path)])
+    with pytest.raises(SystemExit) as stop:
+        runpy.run_path(str(ROOT / "problems" / "bow_elevation.py"), run_name="__main__")
+    assert stop.value.code == 0
+    result = json.loads((tmp_path / "result.json").read_text())
+    assert result["success"] and result["elevation_deg"] > result["max_range_elevation_deg"]
+    assert abs(result["miss_in"]) < 0.04
