@@ -9,7 +9,6 @@ import pytest
 
 from aerotraj.model import Var, make_model
 from aerotraj.ocp import OptimalControlProblem, ProblemError
-from aerotraj.ocp.blocks import assemble_nlp  # noqa: F401  (the module under the derivative test)
 
 
 def double_integrator():
