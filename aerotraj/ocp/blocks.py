@@ -36,11 +36,17 @@ class Block:
         Global variable index of every local variable, one column per instance.
     consts : ndarray, shape (nc, n)
         Constants of every instance.
+    linear : ndarray, shape (ng, nv), optional
+        A constant matrix ``A``: the rows are ``g = fn(v, p, c) + A v``. Keeping the
+        linear part (collocation differentiation, continuity) out of ``fn`` leaves
+        AD only the pointwise nonlinear part, whose derivatives are block-diagonal and
+        cheap to colour.
     """
 
     fn: ca.Function
     index: np.ndarray
     consts: np.ndarray
+    linear: np.ndarray | None = None
 
     @property
     def instances(self) -> int:
@@ -105,6 +111,8 @@ def assemble_nlp(blocks: list[Block], n_w: int, n_p: int) -> tuple[dict, dict]:
         V = ca.reshape(w[b.index.ravel(order="F").tolist()], nv, n)
         C = ca.DM(b.consts)
         G, F = b.fn.map(n)(V, p, C)
+        if b.linear is not None:
+            G = G + ca.mtimes(ca.DM(ca.sparsify(ca.DM(b.linear))), V)
         g_parts.append(ca.vec(G))
         f += ca.sum2(F)
         inst = np.arange(n)
@@ -115,6 +123,12 @@ def assemble_nlp(blocks: list[Block], n_w: int, n_p: int) -> tuple[dict, dict]:
             jac[0].append((row_base[None, :] + jr[:, None]).ravel(order="F"))
             jac[1].append(b.index[jc, :].ravel(order="F"))
             jac[2].append(ca.vec(Jn))
+        if b.linear is not None:
+            lr, lc = np.nonzero(b.linear.T)                                  # column-major order
+            lr, lc = lc, lr
+            jac[0].append((row_base[None, :] + lr[:, None]).ravel(order="F"))
+            jac[1].append(b.index[lc, :].ravel(order="F"))
+            jac[2].append(ca.MX(ca.DM(np.tile(b.linear[lr, lc], n))))
         if ca.depends_on(fl, v):
             Gn = ca.Function("grad_block", [v, pl, c], [dfdv]).map(n)(V, p, C)
             grad[0].append(b.index.ravel(order="F"))

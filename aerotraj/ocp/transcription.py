@@ -98,14 +98,11 @@ class CollocationSolver:
         sk, hk = ca.SX.sym("s"), ca.SX.sym("h")
         tau = sch.tau
         s_pts = sk + hk * ca.DM(tau).T
-        F = m.f.map(d)(Xc[:, 1:], uk, m.p)
-        defect = hk * F - ca.mtimes(Xc, ca.DM(sch.C))
-        x_end = ca.mtimes(Xc, ca.DM(sch.D))
+        rates = hk * m.f.map(d)(Xc[:, 1:], uk, m.p)          # the nonlinear part of the defects
         path_pts, integrand = pointwise.map(d + 1)(Xc, uk, s_pts, theta)
         quad = hk * ca.mtimes(integrand[:, 1:], ca.DM(sch.B))
         self._path_cols = list(range(d + 1)) if tau[-1] < 1.0 else list(range(d))   # Radau: τ_d = next mesh point
-        interval = ca.Function("interval", [Xc, uk, sk, hk, theta],
-                               [defect, x_end, quad, path_pts[:, self._path_cols]])
+        interval = ca.Function("interval", [Xc, uk, sk, hk, theta], [rates, quad, path_pts[:, self._path_cols]])
 
         self._boundary = {}
         for side, conds in (("initial", problem.initial_conditions), ("final", problem.final_conditions)):
@@ -151,17 +148,23 @@ class CollocationSolver:
         s0, sf = self._span(th)
         sense = prob.sense
 
-        # interval k: v = [states at its d+1 points; state at the next mesh point; control; decisions]
+        # interval k: v = [states at its d+1 points; state at the next mesh point; control; decisions],
+        # rows = [collocation defects h f(x_r) − Σ_j C[j, r] x_j; continuity x_next − Σ_j D[j] x_j; path]
         Xc, x_next, uk, c = ca.SX.sym("Xc", nx, d + 1), ca.SX.sym("xn", nx), ca.SX.sym("u", nu), ca.SX.sym("c", 2)
-        defect, x_end, quad, path = interval(Xc, uk, s0 + (sf - s0) * c[0], (sf - s0) * c[1], th)
+        rates, quad, path = interval(Xc, uk, s0 + (sf - s0) * c[0], (sf - s0) * c[1], th)
         fn = ca.Function("interval_rows", [ca.vertcat(ca.vec(Xc), x_next, uk, Pv), Dv, c],
-                         [ca.vertcat(ca.vec(defect), x_next - x_end, ca.vec(path)), sense * quad])
+                         [ca.vertcat(ca.vec(rates), ca.SX.zeros(nx), ca.vec(path)), sense * quad])
+        eye = np.eye(nx)
+        linear = np.zeros((fn.size1_out(0), fn.size1_in(0)))
+        linear[:nx * d, :nx * (d + 1)] = -np.kron(prob.scheme.C.T, eye)
+        linear[nx * d:nx * (d + 1), :nx * (d + 1)] = -np.kron(prob.scheme.D[None, :], eye)
+        linear[nx * d:nx * (d + 1), nx * (d + 1):nx * (d + 2)] = eye
         cols = np.arange(N)[None, :] * (d + 1) + np.arange(d + 1)[:, None]       # (d+1, N)
         index = np.vstack([z_index[:, cols].transpose(1, 0, 2).reshape((d + 1) * nx, N),
                            z_index[:, (d + 1)::(d + 1)], u_index,
                            np.repeat(p_index[:, None], N, axis=1)])
         consts = np.vstack([prob.mesh[:-1], np.diff(prob.mesh)])
-        blocks = [Block(fn, index, consts)]
+        blocks = [Block(fn, index, consts, linear)]
         path_lb = [b.lower for b in self._path_constraints()]
         path_ub = [b.upper for b in self._path_constraints()]
         per = nx * (d + 1)
