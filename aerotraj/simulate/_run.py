@@ -102,16 +102,20 @@ def simulate(model: Model, x0, *, p=None, u=None, span=None, stop: Stop | Sequen
     run = _Run(model, sys_, sys_.post(model, stops), opts, pv, law,
                np.array([s.value for s in stops], dtype=float))
     n = None if points is not None else int(grid)
-    samples = run.integrate(x0v, s0, s1, points, n)
+    samples = run.integrate(x0v, s0, s1, points, n)        # up to a CVODES failure, if any
     vals = run.evaluate(samples)
     hit = run.first_event(samples, vals)
     if hit is None:
+        if samples.failure is not None:
+            run.failed(samples)
         return run.trajectory(samples, vals, None)
     if hit.event.kind == "guard":
         run.guard_reached(samples, hit)
     if points is not None:
         return run.trajectory(samples.ending_at(hit.s, hit.x), None, hit)
     again = run.integrate(x0v, s0, hit.s, None, n)
+    if again.failure is not None:
+        run.failed(again)
     again.X[:, -1] = hit.x
     return run.trajectory(again, None, hit)
 
@@ -186,15 +190,27 @@ def span_of(model: Model, span, grid, s0_x0):
 
 
 # --------------------------------------------------------------------------- samples
+@dataclass(frozen=True)
+class _Failure:
+    """CVODES failed on the interval after the last sample: the flag, and that interval."""
+
+    flag: str
+    s_start: float
+    s_end: float
+    u: np.ndarray
+
+
 @dataclass
 class _Samples:
     """The integrator's points: grid ``S`` (K+1,), states ``X`` (nx, K+1), open-loop controls
-    on each interval ``U`` (nu, K) and the indices ``out`` of the output points in ``S``."""
+    on each interval ``U`` (nu, K), the indices ``out`` of the output points in ``S``, and
+    the failure that cut the run short (None if it reached the end)."""
 
     S: np.ndarray
     X: np.ndarray
     U: np.ndarray
     out: np.ndarray
+    failure: _Failure | None = None
 
     def at_points(self) -> np.ndarray:
         """Controls at the points: those of the interval starting there (the last: the last)."""
@@ -221,14 +237,27 @@ class _Hit:
     x: np.ndarray
 
 
-_EVEN: dict[int, tuple] = {}
+#: Events are detected on the output grid refined to at least this many even intervals.
+DETECTION_INTERVALS = 64
+_PATTERNS: dict[int, tuple] = {}
 
 
-def _even(n: int) -> tuple:
-    """``n`` evenly spaced τ in [0, 1] (the same tuple every time: integrators are cached on it)."""
-    if n not in _EVEN:
-        _EVEN[n] = tuple(np.linspace(0.0, 1.0, n).tolist())
-    return _EVEN[n]
+def _merged(fixed: tuple) -> tuple[tuple, np.ndarray]:
+    """τ grid of the integrator: ``fixed`` points (outputs, breaks) in [0, 1], τ = 0 and 1, and the
+    even detection points not within 1e-12 of them; and the positions of ``fixed`` in it."""
+    fixed_arr = np.asarray(fixed)
+    core = np.unique(np.concatenate([[0.0], fixed_arr, [1.0]]))
+    even = np.linspace(0.0, 1.0, DETECTION_INTERVALS + 1)
+    near = np.abs(even[:, None] - core[None, :]).min(axis=1) <= 1e-12
+    taus = np.union1d(core, even[~near])
+    return tuple(taus.tolist()), np.searchsorted(taus, fixed_arr)
+
+
+def _pattern(n: int) -> tuple[tuple, np.ndarray]:
+    """:func:`_merged` for ``n`` even output points (cached: the integrators are cached on it)."""
+    if n not in _PATTERNS:
+        _PATTERNS[n] = _merged(tuple(np.linspace(0.0, 1.0, n).tolist()))
+    return _PATTERNS[n]
 
 
 # --------------------------------------------------------------------------- the run
@@ -243,27 +272,53 @@ class _Run:
 
     # -- integration -----------------------------------------------------------------
     def integrate(self, x0, s0: float, s1: float, points, n) -> _Samples:
-        """Integrate from ``(s0, x0)`` to ``s1``, outputs at ``points`` (or ``n`` even ones)."""
+        """Integrate from ``(s0, x0)`` to ``s1``, outputs at ``points`` (or ``n`` even ones).
+
+        The integrator also samples the run at :data:`DETECTION_INTERVALS` even intervals
+        (for event detection) and at the break points of piecewise-constant controls.
+        """
+        length = s1 - s0
         breaks = self.law.breaks
         inner = breaks[(breaks > s0) & (breaks < s1)] if breaks is not None else np.zeros(0)
         if points is None and inner.size == 0:
-            taus = _even(n)
-            S = s0 + np.asarray(taus) * (s1 - s0)
-            S[-1] = s1
-            out = np.arange(n)
+            taus, out = _pattern(n)
+            S = s0 + np.asarray(taus) * length
         else:
-            pts = np.linspace(s0, s1, n) if points is None else points
-            S = np.unique(np.concatenate([[s0], pts, inner, [s1]]))
-            out = np.searchsorted(S, pts)
-            taus = tuple(((S - s0) / (s1 - s0)).tolist())
+            fixed = np.concatenate([np.linspace(s0, s1, n) if points is None else points, inner])
+            taus, out = _merged(tuple(((fixed - s0) / length).tolist()))
+            S = s0 + np.asarray(taus) * length
+            S[np.searchsorted(taus, (fixed - s0) / length)] = fixed      # the given values, exactly
+            out = out[:fixed.size - inner.size]
+        S[0], S[-1] = s0, s1
         U = self.law.on(S)
         F = self.system.integrator(taus, self.opts)
         try:
             X = F(x0, (), np.concatenate([self.p, [s0, s1 - s0]]), np.concatenate([U[:, :1], U], axis=1))
         except RuntimeError as err:
-            self._failed(err, x0, S, U)
+            return self._walk(cvodes_flag(err), x0, S, U, out)
         self._count(F)
         return _Samples(S, X, U, out)
+
+    def _walk(self, flag: str, x0, S, U, out) -> _Samples:
+        """After a failure on the whole grid: integrate interval by interval, up to the failing
+        one or to the first interval holding an event (the failure beyond it does not matter)."""
+        self._check_initial_guards(self.post.split(self._at(x0, U[:, 0], S[0]))[2][:, 0], float(S[0]))
+        xs = [x0]
+        for k in range(S.size - 1):
+            try:
+                xs.append(self.system.advance(xs[-1], U[:, k], self.p, S[k], S[k + 1] - S[k], self.opts))
+            except RuntimeError as err:
+                flag = cvodes_flag(err)
+                break
+            step = _Samples(S[k:k + 2], np.column_stack(xs[-2:]), U[:, k:k + 1], np.arange(2))
+            if self.post.events and self.first_event(step, self.evaluate(step)) is not None:
+                n = k + 2
+                return _Samples(S[:n], np.column_stack(xs), U[:, :n - 1], out[out < n])
+        else:                                               # the restarts got through after all
+            return _Samples(S, np.column_stack(xs), U, out)
+        n = len(xs)
+        return _Samples(S[:n], np.column_stack(xs), U[:, :n - 1], out[out < n],
+                        _Failure(flag, float(S[n - 1]), float(S[n]), U[:, n - 1]))
 
     def _count(self, F: Buffered) -> None:
         stats = F.stats()
@@ -316,7 +371,7 @@ class _Run:
             length = S[k + 1] - S[k]
             located = locate(evaluate, length, (sign * e[j, k], sign * r[j, k]),
                              (sign * e_end[j, k], sign * r_end[j, k], X[:, k + 1]), c.crossing,
-                             tol=1e-12 * max(abs(S[k]), abs(S[k + 1]), length))
+                             tol=1e-13 * max(abs(S[k]), abs(S[k + 1]), length))
             if located is not None:
                 found.append(_Hit(events[j], float(S[k] + located[0]), located[1]))
         return min(found, key=lambda hit: hit.s) if found else None
@@ -383,44 +438,32 @@ class _Run:
         return interpolant
 
     # -- failures ------------------------------------------------------------------------
-    def _failed(self, err: RuntimeError, x0, S, U):
-        """CVODES failed on the grid: find how far it gets, keep that part, say what to try."""
-        u0 = U[:, 0]
-        self._check_initial_guards(self.post.split(self._at(x0, u0, S[0]))[2][:, 0], float(S[0]))
-        flag = cvodes_flag(err)
-        xs, reached, k = [x0], [S[0]], 0
-        for k in range(S.size - 1):
+    def failed(self, samples: _Samples):
+        """Raise for a run cut short by CVODES (no event before the failure): how far, what to try."""
+        fail = samples.failure
+        x_k = samples.X[:, -1]
+        lo, hi, x_lo = 0.0, fail.s_end - fail.s_start, None
+        for _ in range(16):                                 # how far into the failing interval CVODES gets
+            mid = 0.5 * (lo + hi)
             try:
-                xs.append(self.system.advance(xs[-1], U[:, k], self.p, S[k], S[k + 1] - S[k], self.opts))
-                reached.append(S[k + 1])
-                continue
+                x_lo, lo = self.system.advance(x_k, fail.u, self.p, fail.s_start, mid, self.opts), mid
             except RuntimeError:
-                pass
-            lo, hi, x_lo = 0.0, S[k + 1] - S[k], None
-            for _ in range(20):                         # how far into the interval CVODES gets
-                mid = 0.5 * (lo + hi)
-                try:
-                    x_lo, lo = self.system.advance(xs[-1], U[:, k], self.p, S[k], mid, self.opts), mid
-                except RuntimeError:
-                    hi = mid
-            if x_lo is not None:
-                xs.append(x_lo)
-                reached.append(S[k] + lo)
-            break
-        n = len(reached)
-        part = _Samples(np.array(reached), np.column_stack(xs), U[:, :n], np.arange(n))
-        s_reached, x_last, end = float(part.S[-1]), part.X[:, -1], float(S[min(k + 1, S.size - 1)])
+                hi = mid
+        S, X, U = samples.S, samples.X, samples.U
+        if x_lo is not None:
+            S, X, U = np.append(S, fail.s_start + lo), np.column_stack([X, x_lo]), np.column_stack([U, fail.u])
+        part = _Samples(S, X, U, np.arange(S.size))
         traj = self.trajectory(part, None, None, partial=True)
-        indep = self.model.independent
-        _, _, e, r = self.post.split(self._at(x_last, U[:, min(k, U.shape[1] - 1)], s_reached))
-        for j, event in enumerate(self.post.events):    # a guard about to be reached where CVODES stalled
-            if event.kind == "guard" and e[j, 0] + r[j, 0] * (end - s_reached) <= 0:
+        s_reached, indep = float(S[-1]), self.model.independent
+        _, _, e, r = self.post.split(self._at(X[:, -1], fail.u, s_reached))
+        for j, event in enumerate(self.post.events):        # a guard about to be reached where CVODES stalled
+            if event.kind == "guard" and e[j, 0] + r[j, 0] * (fail.s_end - s_reached) <= 0:
                 raise GuardViolation(
                     f"model {self.model.name!r}: {event.message} (CVODES stalled at {indep.name} = "
                     f"{s_reached:.10g} {indep.unit} with guard {event.name!r} at {e[j, 0]:.3g}, going to zero)",
                     traj, s_reached, event.name)
         raise SimulationError(
-            f"simulate: CVODES ({self.opts.method}) failed with {flag} at {indep.name} ≈ {s_reached:.10g} "
+            f"simulate: CVODES ({self.opts.method}) failed with {fail.flag} at {indep.name} ≈ {s_reached:.10g} "
             f"{indep.unit} (model {self.model.name!r}): "
-            f"{hint(flag, self.opts.rtol, self.opts.atol, self.opts.max_steps)}. "
+            f"{hint(fail.flag, self.opts.rtol, self.opts.atol, self.opts.max_steps)}. "
             f"The run up to there is in error.trajectory.", traj, s_reached)
