@@ -132,7 +132,7 @@ def test_warm_resolve_for_a_new_target_equals_a_cold_solve(launch):
     warm = launch.resolve(330.0, height=1.0)
     cold = ProjectileLaunch().elevation(330.0, height=1.0)
     assert warm.success and cold.success
-    assert warm.elevation == pytest.approx(cold.elevation, abs=1e-12)
+    assert warm.elevation == pytest.approx(cold.elevation, abs=1e-10)     # both to Ipopt tol 1e-8
     assert warm.solution.iterations <= 4
 
 

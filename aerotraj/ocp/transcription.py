@@ -59,7 +59,9 @@ class CollocationSolver:
     problem : OptimalControlProblem
         The validated statement.
     tol : float
-        Ipopt's convergence tolerance (scaled NLP error).
+        Ipopt's convergence tolerance (scaled NLP error). The default, Ipopt's own
+        1e-8, ends the bow-elevation solve one Newton step earlier than 1e-10 with the
+        same elevation to 1e-9°: the discretisation, not the solver, sets the error.
     ipopt : mapping, optional
         Further Ipopt options (without the ``ipopt.`` prefix), overriding
         :data:`IPOPT_DEFAULTS`.
@@ -73,7 +75,7 @@ class CollocationSolver:
         The previous solution, the warm start of the next :meth:`solve`.
     """
 
-    def __init__(self, problem: OptimalControlProblem, *, tol: float = 1e-10, ipopt: Mapping | None = None):
+    def __init__(self, problem: OptimalControlProblem, *, tol: float = 1e-8, ipopt: Mapping | None = None):
         self.problem = problem
         m, sch = problem.model, problem.scheme
         d, N, nx, nu = sch.degree, problem.intervals, m.nx, m.nu
