@@ -182,3 +182,56 @@ def test_ipopt_failure_reports_status_and_keeps_last_iterate():
     assert "Ipopt failed" in sol.message and sol.status in sol.message
     assert "guess" in sol.message                       # what to try
     assert math.isfinite(sol.final_state["x"])          # the last iterate is there
+
+
+# --------------------------------------------------------------------------- guesses, mesh, verify
+def arrow_target(**kw):
+    """The Example 7.3.4 arrow (range domain, 7.3.37) aimed at z_f = 0 at 300 ft."""
+    from aerotraj.models import ARROW_7_3_4
+
+    model = ARROW_7_3_4.model().with_independent("x_f")
+    ocp = OptimalControlProblem(model, **kw)
+    theta0 = ocp.parameter("theta0", guess=0.12, lower=0.0, upper=0.5)
+    ocp.span(0.0, 300.0)
+    ocp.initial_state({"u": 210.0, "w": 0.0, "q": 0.0, "t": 0.0, "z_f": 0.0, "theta": theta0})
+    ocp.final("z_f", equals=0.0)
+    return ocp
+
+
+@pytest.fixture(scope="module")
+def arrow_reference():
+    from aerotraj.ocp.shooting import ShootingSolver
+
+    return ShootingSolver(arrow_target(intervals=1, degree=1)).solve().parameters["theta0"]
+
+
+def test_default_guess_is_a_simulation_of_the_decision_guesses(arrow_reference):
+    solver = arrow_target(intervals=6, degree=5).build()
+    sol = solver.solve()                                       # no guess: CVODES flight at θ0 = 0.12
+    assert sol.success, sol.message
+    assert math.degrees(sol.parameters["theta0"] - arrow_reference) == pytest.approx(0.0, abs=1e-7)
+    assert sol.iterations <= 3                                 # the simulated states satisfy the dynamics
+
+
+def test_trajectory_guess_and_user_mesh(arrow_reference):
+    from aerotraj.simulate import simulate
+
+    flight = simulate(arrow_target().model, {"u": 210.0, "w": 0.0, "q": 0.0, "t": 0.0, "z_f": 0.0,
+                                             "theta": 0.125}, span=300.0)
+    ocp = arrow_target(mesh=[0.0, 0.1, 0.25, 0.45, 0.7, 1.0], degree=5)
+    sol = ocp.build().solve(guess=flight)
+    assert sol.success, sol.message
+    assert math.degrees(sol.parameters["theta0"] - arrow_reference) == pytest.approx(0.0, abs=1e-6)
+    np.testing.assert_allclose(sol.mesh, 300.0 * np.array([0.0, 0.1, 0.25, 0.45, 0.7, 1.0]))
+
+
+def test_verify_resimulates_piecewise_constant_controls():
+    # x'' = a with a constant per interval: collocation of degree 2 is exact, so CVODES agrees
+    model = double_integrator()
+    ocp, _ = rest_to_rest(model, N=10, degree=2)
+    ocp.minimize(integral=model["a"] ** 2)
+    sol = ocp.build().solve(guess={"x": lambda t: t, "v": 1.0, "a": 0.0})
+    check = sol.verify()
+    assert check.max_residual < 1e-9 and max(check.state_errors.values()) < 1e-9
+    assert set(check.final_residuals) == {"x", "v"}
+    assert check.trajectory.final["x"] == pytest.approx(1.0, abs=1e-9)
