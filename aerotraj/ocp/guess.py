@@ -53,7 +53,22 @@ def _simulated(solver, decisions, data, start, end, controls) -> Trajectory:
 
 
 def initial_guess(solver, guess, data: np.ndarray) -> np.ndarray:
-    """The NLP starting point for ``guess`` (see the module docstring) and data values."""
+    """The NLP starting point for a guess.
+
+    Parameters
+    ----------
+    solver : CollocationSolver
+        The transcribed problem (mesh, variable layout, fixed initial state).
+    guess : Trajectory, Solution, mapping or None
+        See the module docstring.
+    data : ndarray
+        Values of the problem data (the NLP parameters), for the span and a simulation.
+
+    Returns
+    -------
+    ndarray
+        The NLP variable vector.
+    """
     from .solution import Solution
 
     prob = solver.problem

@@ -86,7 +86,10 @@ class Condition:
 
 @dataclass(frozen=True)
 class PathBound:
-    """``lower <= expr - offset <= upper`` at every mesh and collocation point."""
+    """``lower <= expr - offset <= upper`` at every mesh and collocation point.
+
+    ``name`` labels the bound; ``offset`` is an expression of data and decisions.
+    """
 
     name: str
     expr: ca.SX

@@ -51,6 +51,10 @@ class Verification:
 class Solution:
     """An optimal-control solution (in the style of scipy's ``OptimizeResult``).
 
+    Made by :meth:`CollocationSolver.solve` from the ``solver`` that produced it, the
+    raw ``nlp`` result and ``stats`` of Ipopt, the ``data`` vector it was solved for
+    and its wall ``solve_time`` [s].
+
     Attributes
     ----------
     success : bool
@@ -72,6 +76,10 @@ class Solution:
     nlp : dict
         Raw NLP result (``x``, ``f``, ``g``, ``lam_x``, ``lam_g``), the warm start of a
         re-solve.
+    solve_time : float
+        Wall time of the Ipopt call [s].
+    solver : CollocationSolver
+        The solver (and problem) this solution belongs to.
     """
 
     def __init__(self, solver, nlp: dict, stats: dict, data: np.ndarray, solve_time: float):

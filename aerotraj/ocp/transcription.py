@@ -2,12 +2,15 @@
 
 The NLP variables are the decision parameters, the states at every mesh and collocation
 point (one column each, ``N (d+1) + 1`` columns) and one control value per interval
-(piecewise-constant controls). The collocation equations, the end value of each
-interval polynomial, the quadrature of the integral cost and the path expressions are
-one CasADi SX Function of a single interval, evaluated on all ``N`` intervals at once
-with ``Function.map`` — no Python loop over intervals — and the NLP is built once, with
-the problem data (model parameters and :meth:`OptimalControlProblem.data`) as NLP
-parameters, so a re-solve for new data never rebuilds.
+(piecewise-constant controls). The rows of one interval — collocation defects
+``h f(x_r) − Σ_j C[j, r] x_j``, continuity with the next mesh point, path constraints —
+and its quadrature of the integral cost are one CasADi SX Function (its linear part a
+constant matrix), evaluated on all ``N`` intervals at once with ``Function.map``: no
+Python loop over intervals. Its derivatives are taken once on the single interval and
+mapped too (:mod:`aerotraj.ocp.blocks`). The NLP is built once, with the problem data
+(model parameters and :meth:`OptimalControlProblem.data`) as NLP parameters, so a
+re-solve for new data never rebuilds; a second Ipopt instance on the same functions
+does the warm-started re-solves.
 """
 
 from __future__ import annotations
