@@ -8,8 +8,6 @@ acceleration solve and the standard outputs are written once here.
 
 from __future__ import annotations
 
-from typing import Protocol
-
 import casadi as ca
 
 from .. import rigid_body
@@ -20,29 +18,34 @@ from .flight import ACCELERATIONS, TIME, WIND, flight_state, in_unit_system, sol
 __all__ = ["Layout", "assemble"]
 
 
-class Layout(Protocol):
-    """How a model carries attitude and which states it has."""
+class Layout:
+    """How a model carries attitude and which states it has (subclass per attitude form)."""
 
     name: str
     #: True for the longitudinal plane (7.2.23, 7.3.24): no v, p, r, y_f, phi, psi.
-    longitudinal: bool
+    longitudinal: bool = False
     #: States in order, including the velocity, rate and position states.
     states: tuple[Var, ...]
 
     def R_be(self, sym) -> ca.SX:
         """Body → Earth direction cosines (7.3.12)."""
-
-    def euler_angles(self, sym) -> dict[str, ca.SX]:
-        """phi, theta, psi as expressions of the states."""
+        raise NotImplementedError
 
     def attitude_rates(self, sym) -> dict[str, ca.SX]:
         """Rates of the attitude states."""
+        raise NotImplementedError
+
+    def euler_angles(self, sym) -> dict[str, ca.SX]:
+        """phi, theta, psi as expressions, for those not carried as states."""
+        return {}
 
     def guards(self, sym) -> list[Guard]:
         """Where the attitude equations are singular."""
+        return []
 
     def outputs(self, sym) -> list[tuple[Var, ca.SX]]:
         """Layout-specific outputs (e.g. Euler angles of a quaternion model)."""
+        return []
 
 
 _ZERO_LATERAL = ("v", "p", "r", "y_f")

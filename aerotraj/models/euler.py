@@ -14,7 +14,7 @@ import casadi as ca
 from .. import frames
 from ..aero.base import ForceModel
 from ..model import Guard, Model, Var
-from .assemble import assemble
+from .assemble import Layout, assemble
 from .flight import POSITION_STATES, RATE_STATES, VELOCITY_STATES, ConstantMass
 
 __all__ = ["euler_model", "GIMBAL_LOCK_COS"]
@@ -23,20 +23,16 @@ __all__ = ["euler_model", "GIMBAL_LOCK_COS"]
 GIMBAL_LOCK_COS = 1e-9
 
 
-class EulerLayout:
+class EulerLayout(Layout):
     """Attitude as the Euler angles φ, θ, ψ (7.3.12, 7.3.18)."""
 
     name = "Euler angles"
-    longitudinal = False
     states = (*VELOCITY_STATES, *RATE_STATES, *POSITION_STATES,
               Var("phi", "rad", "bank angle"), Var("theta", "rad", "elevation angle"),
               Var("psi", "rad", "azimuth angle"))
 
     def R_be(self, sym):
         return frames.body_to_earth(sym["phi"], sym["theta"], sym["psi"])
-
-    def euler_angles(self, sym):
-        return {}
 
     def attitude_rates(self, sym):
         phi_dot, theta_dot, psi_dot = frames.euler_rates(sym["phi"], sym["theta"], sym["p"], sym["q"], sym["r"])
@@ -47,8 +43,6 @@ class EulerLayout:
                       "the Euler-angle equations (7.3.18) are singular at theta = ±90° (gimbal lock); "
                       "use aerotraj.models.quaternion_model for flight through the vertical")]
 
-    def outputs(self, sym):
-        return []
 
 
 def euler_model(forces: ForceModel, mass=None, name: str | None = None, units: str = "english") -> Model:

@@ -25,7 +25,7 @@ from typing import Callable, Mapping
 import casadi as ca
 
 from .. import frames
-from ..aero.base import FlightState, ForceModel
+from ..aero.base import FlightState
 from ..model import Guard, ModelInputError, Var
 from ..units import G_ENGLISH
 
@@ -165,7 +165,7 @@ def _inertia_guards(I: Mapping[str, ca.SX], longitudinal: bool, source: str) -> 
                         f"inertia tensor ({what}s Ixx Iyy Izz Ixz Ixy Iyz) is not positive definite: "
                         f"check the products of inertia (Ixx*Izz - Ixz**2 must be positive)"))
     guards.append(Guard("inertia_minor_2", ca.det(tensor[:2, :2]),
-                        f"inertia tensor is not positive definite: Ixx*Iyy - Ixy**2 must be positive"))
+                        "inertia tensor is not positive definite: Ixx*Iyy - Ixy**2 must be positive"))
     return guards
 
 

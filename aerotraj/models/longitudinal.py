@@ -12,14 +12,14 @@ import casadi as ca
 
 from .. import frames
 from ..aero.base import ForceModel
-from ..model import Guard, Model, Var
-from .assemble import assemble
+from ..model import Model, Var
+from .assemble import Layout, assemble
 from .flight import ConstantMass
 
 __all__ = ["longitudinal_model"]
 
 
-class LongitudinalLayout:
+class LongitudinalLayout(Layout):
     """Attitude as the elevation angle θ alone (7.3.20–7.3.24)."""
 
     name = "longitudinal"
@@ -40,11 +40,6 @@ class LongitudinalLayout:
     def attitude_rates(self, sym):
         return {"theta": sym["q"]}                                        # 7.3.24
 
-    def guards(self, sym) -> list[Guard]:
-        return []
-
-    def outputs(self, sym):
-        return []
 
 
 def longitudinal_model(forces: ForceModel, mass=None, name: str | None = None, units: str = "english") -> Model:

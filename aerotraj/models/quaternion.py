@@ -17,7 +17,7 @@ import casadi as ca
 from .. import frames
 from ..aero.base import ForceModel
 from ..model import Guard, Model, Var
-from .assemble import assemble
+from .assemble import Layout, assemble
 from .flight import POSITION_STATES, RATE_STATES, VELOCITY_STATES, ConstantMass
 
 __all__ = ["quaternion_model", "NORMALISATION_GAIN"]
@@ -28,11 +28,10 @@ NORMALISATION_GAIN = 1.0
 _E = ("e0", "ex", "ey", "ez")
 
 
-class QuaternionLayout:
+class QuaternionLayout(Layout):
     """Attitude as the unit quaternion (e0, ex, ey, ez)."""
 
     name = "quaternion"
-    longitudinal = False
     states = (*VELOCITY_STATES, *RATE_STATES, *POSITION_STATES,
               Var("e0", "", "quaternion scalar part"), Var("ex", "", "quaternion x part"),
               Var("ey", "", "quaternion y part"), Var("ez", "", "quaternion z part"))
