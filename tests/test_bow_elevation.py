@@ -180,3 +180,16 @@ def test_script_high_arc_with_height_speed_and_wind(tmp_path, monkeypatch):
     result = json.loads((tmp_path / "result.json").read_text())
     assert result["success"] and result["elevation_deg"] > result["max_range_elevation_deg"]
     assert abs(result["miss_in"]) < 0.04
+
+
+@pytest.mark.parametrize("yards", [50.0, 200.0, 280.0])
+def test_both_arcs_match_shooting_across_the_reachable_ranges(launch, yards):
+    R = 3.0 * yards
+    for arc, kind in (("low", "target"), ("high", "target_time")):
+        res = launch.elevation(R, arc=arc)
+        assert res.success, res.message
+        guess = {"theta0": res.elevation} if arc == "low" else {"theta0": res.elevation, "T": res.time_of_flight}
+        ref = ShootingSolver(launch.statement(kind)).solve({"R": R}, guess=guess)
+        assert ref.success, ref.message
+        assert math.degrees(res.elevation - ref.parameters["theta0"]) == pytest.approx(0.0, abs=1e-6), arc
+        assert abs(res.miss()) < 0.001 / 0.3048

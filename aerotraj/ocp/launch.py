@@ -33,6 +33,8 @@ __all__ = ["ProjectileLaunch", "LaunchResult", "launch_state"]
 
 #: Elevation limits of a launch [rad]: the range-domain equations need θ0 inside (−90°, 90°).
 ELEVATION_LIMITS = (math.radians(-80.0), math.radians(89.5))
+#: The span the target mesh is sized for [ft] (100 yd); longer ranges get proportionally more intervals.
+TARGET_SPAN = 300.0
 
 
 def launch_state(V0, theta0, V_wx=0.0, V_wz=0.0) -> dict:
@@ -115,9 +117,9 @@ class ProjectileLaunch:
     case : ProjectileCase
         The projectile (default the arrow of Example 7.3.4, V0 = 210 ft/s).
     intervals, degree, points
-        Collocation mesh of the range-domain problems (see
+        Collocation mesh of the range-domain target problem per 100 yd of range (see
         :class:`OptimalControlProblem`); the default, 6 intervals of 5 Legendre points,
-        meets the elevation to about 1e-9° at 100 yd.
+        meets the elevation to about 1e-9° at 100 yd (a 250-yd target gets 18).
     range_intervals : int
         Intervals of the maximum-range problem (about three times the 100-yd span).
     time_intervals : int
@@ -127,7 +129,7 @@ class ProjectileLaunch:
     """
 
     def __init__(self, case: ProjectileCase = ARROW_7_3_4, *, intervals: int = 6, degree: int = 5,
-                 points: str = "legendre", range_intervals: int = 16, time_intervals: int = 30,
+                 points: str = "legendre", range_intervals: int = 16, time_intervals: int = 60,
                  ipopt: dict | None = None):
         self.case = case
         self.time_model = case.model()
@@ -148,8 +150,8 @@ class ProjectileLaunch:
                                unit="rad", description="launch elevation")
         return H, V0, theta0
 
-    def statement(self, kind: str) -> OptimalControlProblem:
-        """The problem statement of ``kind``.
+    def statement(self, kind: str, intervals: int | None = None) -> OptimalControlProblem:
+        """The problem statement of ``kind`` (``intervals`` overrides the target mesh).
 
         ``"target"``: range domain, span ``0 → R`` (data), final ``z_f = −H``.
         ``"target_time"``: time domain, free final time ``T``, final ``x_f = R`` and
@@ -169,7 +171,8 @@ class ProjectileLaunch:
             return ocp
         if kind not in ("target", "max_range"):
             raise ProblemError(f"kind must be 'target', 'target_time' or 'max_range', got {kind!r}")
-        ocp = OptimalControlProblem(self.model, **(self._range_mesh if kind == "max_range" else self._mesh))
+        mesh = self._range_mesh if kind == "max_range" else self._mesh
+        ocp = OptimalControlProblem(self.model, **{**mesh, "intervals": intervals or mesh["intervals"]})
         H, V0, theta0 = self._common(ocp)
         if kind == "max_range":
             R = ocp.parameter("R", guess=300.0, lower=1.0, upper=1e6, unit="ft", description="range")
@@ -181,11 +184,16 @@ class ProjectileLaunch:
         ocp.final("z_f", equals=-H, name="height")
         return ocp
 
-    def solver(self, kind: str):
+    def solver(self, kind: str, intervals: int | None = None):
         """The built NLP of :meth:`statement` ``kind`` (built on first use, then reused)."""
-        if kind not in self._solvers:
-            self._solvers[kind] = self.statement(kind).build(ipopt=self._ipopt)
-        return self._solvers[kind]
+        key = (kind, intervals)
+        if key not in self._solvers:
+            self._solvers[key] = self.statement(kind, intervals).build(ipopt=self._ipopt)
+        return self._solvers[key]
+
+    def target_intervals(self, R: float) -> int:
+        """Intervals of the range-domain target NLP for range ``R``: ``intervals`` per 100 yd."""
+        return self._mesh["intervals"] * max(1, math.ceil(R / TARGET_SPAN - 1e-9))
 
     # -- guesses ---------------------------------------------------------------------------
     def vacuum_guess(self, theta0: float, V0: float, wind: float = 0.0, along: str = "x_f") -> dict:
@@ -210,25 +218,71 @@ class ProjectileLaunch:
         guess["t" if along == "x_f" else "x_f"] = (lambda s: s / vx) if along == "x_f" else (lambda s: vx * s)
         return guess
 
-    def simulated_guess(self, theta0: float, data: dict) -> dict | None:
-        """Range-domain guess from a CVODES flight at ``theta0`` down to the target height.
+    def flight(self, theta0: float, data: dict) -> dict | None:
+        """CVODES flight (time domain) launched at ``theta0`` until it descends through ``H``.
 
-        Returns the states as interpolants along ``x_f`` with ``theta0`` and the range
-        ``R`` where the flight descends through ``H``, or None if it never does.
+        Integrated in one-second pieces, each stopping at the descent through ``H``, so
+        nothing is integrated far past the target (7.3.35 assumes small α: long after a
+        steep flight has come down, the equations leave their domain and stiffen).
+
+        Returns
+        -------
+        dict or None
+            ``{"t": times, state name: values}`` [s, model units], or None if the flight
+            does not come down to the target height within the vacuum flight time.
         """
         from ..simulate import Stop, simulate
 
-        x0 = {**launch_state(data["V0"], theta0, data["V_wx"]), "x_f": 0.0, "z_f": 0.0}
-        vacuum_time = 2.0 * data["V0"] / self.case.g          # longest vacuum flight: stops are found on
-        flight = simulate(self.time_model, x0, p={"V_wx": data["V_wx"]}, span=vacuum_time,   # the samples
-                          stop=Stop("h", data["H"], direction=-1), grid=400)
-        if flight.meta["stop"] is None:
+        g, climb = self.case.g, data["V0"] * math.sin(theta0)
+        if climb**2 < 2.0 * g * data["H"]:
+            return None                                       # above the vacuum apex: never reached
+        longest = 1.1 * (climb + math.sqrt(climb**2 - 2.0 * g * data["H"])) / g     # drag shortens it
+        x = {**launch_state(data["V0"], theta0, data["V_wx"]), "x_f": 0.0, "z_f": 0.0}
+        names, pieces, t0 = self.time_model.state_names, [], 0.0
+        while t0 < longest:
+            piece = simulate(self.time_model, x, p={"V_wx": data["V_wx"]}, span=(t0, t0 + 1.0),
+                             stop=Stop("h", data["H"], direction=-1), grid=21, rtol=1e-8, atol=1e-8)
+            pieces.append(piece)
+            if piece.meta["stop"] is not None:
+                out = {"t": np.concatenate([pieces[0].grid] + [q.grid[1:] for q in pieces[1:]])}
+                out.update({n: np.concatenate([pieces[0][n]] + [q[n][1:] for q in pieces[1:]]) for n in names})
+                return out
+            x, t0 = {n: piece.final[n] for n in names}, t0 + 1.0
+        return None
+
+    def simulated_guess(self, theta0: float, data: dict) -> dict | None:
+        """Range-domain guess from :meth:`flight`: states along ``x_f``, ``theta0`` and ``R``."""
+        flight = self.flight(theta0, data)
+        if flight is None:
             return None
-        x = np.asarray(flight["x_f"])
-        guess = {n: (lambda s, y=np.asarray(flight[n]): np.interp(s, x, y))
-                 for n in self.model.state_names if n != "t"}
-        guess["t"] = lambda s: np.interp(s, x, flight.grid)
+        x = flight["x_f"]
+        guess = {n: (lambda s, y=flight[n]: np.interp(s, x, y)) for n in self.model.state_names}
         return {**guess, "theta0": theta0, "R": float(x[-1])}
+
+    def high_arc_guess(self, R: float, data: dict, lo: float, hi: float) -> dict | None:
+        """Time-domain guess of the high arc: the :meth:`flight` landing nearest ``R``.
+
+        The landing range falls as θ0 rises above the maximum-range angle, so a short
+        bisection on θ0 in ``[lo, hi]`` finds a flight that nearly reaches the target.
+        """
+        best = None
+        for _ in range(8):                                   # θ0 to (hi − lo)/256: a guess
+            theta = 0.5 * (lo + hi)
+            flight = self.flight(theta, data)
+            if flight is None:
+                hi = theta
+                continue
+            best = (theta, flight)
+            if flight["x_f"][-1] > R:
+                lo = theta
+            else:
+                hi = theta
+        if best is None:
+            return None
+        theta, flight = best
+        t = flight["t"]
+        guess = {n: (lambda s, y=flight[n]: np.interp(s, t, y)) for n in self.time_model.state_names}
+        return {**guess, "theta0": theta, "T": float(t[-1])}
 
     @staticmethod
     def vacuum_elevation(R: float, V0: float, g: float, arc: str) -> float:
@@ -316,14 +370,19 @@ class ProjectileLaunch:
                                        f"{math.degrees(theta_max):.4f}°)", math.nan, range, height,
                                 max_range=best.max_range)
         lo, hi = (ELEVATION_LIMITS[0], theta_max) if arc == "low" else (theta_max, ELEVATION_LIMITS[1])
-        margin = 0.1 * (hi - lo)
-        theta_g = min(max(self.vacuum_elevation(range, data["V0"], self.case.g, arc), lo + margin), hi - margin)
-        kind = "target" if arc == "low" else "target_time"
-        solver = self.solver(kind)
-        self._last = (kind, (lo, hi))
-        guess = self.vacuum_guess(theta_g, data["V0"], wind, along=solver.problem.model.independent.name)
-        if kind == "target_time":
-            guess["T"] = range / (data["V0"] * math.cos(theta_g))
+        if arc == "low":
+            margin = 0.1 * (hi - lo)
+            theta_g = min(max(self.vacuum_elevation(range, data["V0"], self.case.g, arc), lo + margin), hi - margin)
+            solver = self.solver("target", self.target_intervals(range))
+            guess = self.vacuum_guess(theta_g, data["V0"], wind)
+        else:
+            solver = self.solver("target_time")
+            guess = self.high_arc_guess(range, data, lo, hi)
+            if guess is None:
+                return LaunchResult(False, f"no high-arc flight comes down to the target height "
+                                           f"{data['H']:.4g} ft", math.nan, range, height,
+                                    max_range=best.max_range)
+        self._last = (solver, (lo, hi))
         sol = solver.solve({**data, "R": float(range)}, guess=guess, bounds={"theta0": (lo, hi)})
         result = self._answer(sol, data, float(range), what=f"{arc}-arc elevation")
         return replace(result, max_range=best.max_range)
@@ -333,13 +392,19 @@ class ProjectileLaunch:
         """Re-solve the target NLP warm-started from its last solution (same arc bounds).
 
         The parametric re-solve: no rebuild, no maximum-range check; use after
-        :meth:`elevation` for nearby targets.
+        :meth:`elevation` for nearby targets (the mesh stays that of the last
+        :meth:`elevation`).
+
+        Parameters
+        ----------
+        range, height, speed, wind
+            As for :meth:`elevation`.
         """
         if self._last is None:
             raise ProblemError("resolve() needs a previous elevation() solve to start from")
-        kind, bounds = self._last
+        solver, bounds = self._last
         data = self._data(height, speed, wind)
-        sol = self.solver(kind).solve({**data, "R": float(range)}, bounds={"theta0": bounds})
+        sol = solver.solve({**data, "R": float(range)}, bounds={"theta0": bounds})
         return self._answer(sol, data, float(range), what="elevation")
 
     def _answer(self, sol: Solution, data: dict, R: float, what: str) -> LaunchResult:
