@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from typing import Mapping
 
 import casadi as ca
@@ -39,18 +40,22 @@ def flow_function(model: Model, *, rtol: float = 1e-10, atol: float = 1e-10, max
 
 
 def simulate_batch(model: Model, x0, *, p=None, span, rtol: float = 1e-10, atol: float = 1e-10,
-                   max_steps: int = 100_000, method: str = "adams") -> dict[str, np.ndarray]:
+                   max_steps: int = 100_000, method: str = "adams", threads: int | None = None
+                   ) -> dict[str, np.ndarray]:
     """Integrate many flights of one model over a common span, in lockstep, in one CVODES run.
 
     For dispersion studies of models without controls — the arrow of Example 7.3.4 with
     scattered launch speed and angle, integrated in range (7.3.37) to a fixed distance.
-    The flights' states are stacked into one ODE integrated by a single CVODES call
-    (Adams with functional iteration; BDF with Newton and a sparse block-diagonal
-    Jacobian), so the cost per flight is little more than its right-hand side. CVODES
-    then controls the root-mean-square of the local errors over all flights: flights of
-    similar behaviour are each as accurate as alone at the same tolerances, but an
-    outlier may be less accurate — check it with :func:`~aerotraj.simulate.simulate`.
-    Guards are checked at the start and the end of every flight.
+    The flights are split into one group per thread; each group's states are stacked
+    into one ODE (its right-hand side expanded into a single SX function) integrated by
+    one CVODES call (Adams with functional iteration; BDF with Newton and a sparse
+    block-diagonal Jacobian), and the groups run in parallel. The cost per flight is
+    little more than its right-hand side. CVODES controls the root-mean-square of the
+    local errors over a group: flights of similar behaviour are each as accurate as
+    alone at the same tolerances, but an outlier may be less accurate — check it with
+    :func:`~aerotraj.simulate.simulate`. Guards are checked at the start and the end of
+    every flight. The integrator is built once per model, batch size, thread count and
+    options (about 0.1 ms per flight) and cached.
 
     Parameters
     ----------
@@ -65,6 +70,8 @@ def simulate_batch(model: Model, x0, *, p=None, span, rtol: float = 1e-10, atol:
         Final value of the independent variable (or ``(s0, s_end)``), the same for all.
     rtol, atol, max_steps, method
         As for :func:`~aerotraj.simulate.simulate`.
+    threads : int, optional
+        Parallel groups (default: the number of CPUs).
 
     Returns
     -------
@@ -103,26 +110,34 @@ def simulate_batch(model: Model, x0, *, p=None, span, rtol: float = 1e-10, atol:
         return vals[:len(model.outputs)]
 
     checked(X0, s0, "start")
-    F = sys_.cached(("batch", n, opts), lambda: _lockstep(model, n, opts))
+    groups = max(1, min(int(threads or os.cpu_count() or 1), n))
+    size = -(-n // groups)                                   # flights per group; the last padded
+    F = sys_.cached(("batch", size, groups, opts), lambda: _lockstep(model, size, groups, opts))
+    pad = size * groups - n
+    X0g = np.concatenate([X0, np.repeat(X0[:, -1:], pad, axis=1)], axis=1).reshape(model.nx * size, groups, order="F")
+    Pg = np.concatenate([P, np.repeat(P[:, -1:], pad, axis=1)], axis=1).reshape(model.np * size, groups, order="F")
     try:
-        XF = F(X0, (), np.concatenate([P.ravel(order="F"), [s0, s1 - s0]])).reshape(model.nx, n, order="F")
+        XF = F(X0g, (), np.vstack([Pg, np.full((1, groups), s0), np.full((1, groups), s1 - s0)]))
     except RuntimeError as err:
         raise SimulationError(f"simulate_batch: CVODES ({method}) failed with {cvodes_flag(err)} for the batch "
                               f"of {n} flights of model {model.name!r}; run the suspect flights with simulate() "
                               f"to see where and why") from None
+    XF = XF.reshape(model.nx, size * groups, order="F")[:, :n]
     Y = checked(XF, s1, "end")
     return {**dict(zip(model.state_names, XF)), **dict(zip(model.output_names, Y))}
 
 
-def _lockstep(model: Model, n: int, opts: Options) -> Buffered:
-    """One CVODES integrator for n stacked copies of the model, time-scaled to τ ∈ [0, 1]."""
-    X, P = ca.MX.sym("X", model.nx * n), ca.MX.sym("P", model.np * n)
-    s0, length, tau = ca.MX.sym("s0"), ca.MX.sym("span"), ca.MX.sym("tau")
-    f = ca.Function("f", [model.x, model.p], [model.rhs]).map(n)
-    ode = length * ca.reshape(f(ca.reshape(X, model.nx, n), ca.reshape(P, model.np, n)), -1, 1)
+def _lockstep(model: Model, size: int, groups: int, opts: Options) -> Buffered:
+    """CVODES for ``size`` stacked copies of the model (time-scaled to τ ∈ [0, 1]), mapped
+    over ``groups`` threads: ``(x0 (nx·size, groups), [p (np·size); s0; L] per group) -> x``."""
+    X, P = ca.SX.sym("X", model.nx, size), ca.SX.sym("P", model.np, size)
+    s0, length = ca.SX.sym("s0"), ca.SX.sym("span")
+    f = ca.Function("f", [model.x, model.p], [model.rhs]).map(size)
+    dae = {"x": ca.reshape(X, -1, 1), "p": ca.vertcat(ca.reshape(P, -1, 1), s0, length),
+           "ode": length * ca.reshape(f(X, P), -1, 1)}
     extra = {"nonlinear_solver_iteration": "functional"} if opts.method == "adams" else {"linear_solver": "csparse"}
-    dae = {"x": X, "p": ca.vertcat(P, s0, length), "t": tau, "ode": ode}
-    return Buffered(ca.integrator("simulate_batch", "cvodes", dae, 0.0, [1.0], opts.cvodes(**extra)))
+    F = ca.integrator("simulate_batch", "cvodes", dae, 0.0, [1.0], opts.cvodes(**extra))
+    return Buffered(F.map(groups, "thread", groups) if groups > 1 else F)
 
 
 def _batch_states(model: Model, x0) -> np.ndarray:

@@ -26,7 +26,7 @@ import numpy as np
 from ..events import Stop, event_expressions
 from ..model import Model, ModelInputError
 
-__all__ = ["METHODS", "Options", "Buffered", "System", "Post", "system"]
+__all__ = ["METHODS", "Options", "Buffered", "Names", "System", "Post", "system", "default_parameters"]
 
 #: CVODES linear multistep methods: Adams–Moulton (non-stiff) or BDF (stiff).
 METHODS = ("adams", "bdf")
@@ -111,6 +111,25 @@ class Buffered:
         return self._buf.stats()
 
 
+class Names:
+    """Signal names, units and descriptions of a model, gathered once (for the trajectories).
+
+    Parameters
+    ----------
+    model : Model
+        The model.
+    """
+
+    def __init__(self, model: Model):
+        self.model = model.name
+        self.independent = model.independent.name
+        self.states, self.controls = model.state_names, model.control_names
+        self.outputs, self.parameters = model.output_names, model.parameter_names
+        variables = (model.independent, *model.states, *model.controls, *model.outputs)
+        self.units = {v.name: v.unit for v in variables}
+        self.descriptions = {v.name: v.description for v in variables}
+
+
 class System:
     """A model with its control law, time-scaled and compiled for CVODES.
 
@@ -126,6 +145,7 @@ class System:
     def __init__(self, model: Model, u_law: ca.SX | None):
         self.open_loop = u_law is None
         self.nx, self.nu, self.np = model.nx, model.nu, model.np
+        self.names = Names(model)
         x, u, p, s = model.x, model.u, model.p, model.s
         self.symbols = (x, u, p, s)
         self.u_act = ca.densify(u if self.open_loop else u_law)
@@ -235,3 +255,19 @@ def system(model: Model, law_key, u_law: ca.SX | None) -> System:
             systems.pop(next(iter(systems)))
         systems[law_key] = System(model, u_law)
     return systems[law_key]
+
+
+_DEFAULTS: "weakref.WeakKeyDictionary[Model, np.ndarray]" = weakref.WeakKeyDictionary()
+
+
+def default_parameters(model: Model) -> np.ndarray:
+    """``model.parameter_vector()`` (the defaults, guards checked), computed once per model.
+
+    Parameters
+    ----------
+    model : Model
+        The model (immutable, so its defaults never change).
+    """
+    if model not in _DEFAULTS:
+        _DEFAULTS[model] = model.parameter_vector()
+    return _DEFAULTS[model].copy()

@@ -11,7 +11,7 @@ import numpy as np
 from ..events import Event, Stop, candidates, locate
 from ..model import Model, ModelInputError
 from ..trajectory import Trajectory
-from ._compiled import Buffered, Options, Post, System, system
+from ._compiled import Buffered, Options, Post, System, default_parameters, system
 from ._controls import ControlLaw
 from ._errors import GuardViolation, SimulationError, cvodes_flag, hint
 
@@ -136,7 +136,7 @@ def initial_state(model: Model, x0):
 def parameters(model: Model, p) -> np.ndarray:
     """The parameter vector (defaults overridden by ``p``), errors naming ``p``."""
     try:
-        return model.parameter_vector(p)
+        return default_parameters(model) if p is None else model.parameter_vector(p)
     except ModelInputError as err:
         raise ModelInputError(f"p: {err}") from None
 
@@ -389,31 +389,29 @@ class _Run:
     def trajectory(self, samples: _Samples, vals: np.ndarray | None, hit: _Hit | None,
                    partial: bool = False) -> Trajectory:
         """The trajectory at the output points (``vals``: the evaluation at all points, if known)."""
-        m, out = self.model, samples.out
+        names, out = self.system.names, samples.out
         vals = self.evaluate(samples, out) if vals is None else vals[:, out]
         u_act, y, _, _ = self.post.split(vals)
         X = samples.X[:, out]
         if not partial:
             self._check_finite(samples, X, y)
-        signals = dict(zip(m.state_names, X))
-        signals.update(zip(m.control_names, u_act))
-        signals.update(zip(m.output_names, y))
-        variables = (m.independent, *m.states, *m.controls, *m.outputs)
+        signals = dict(zip(names.states, X))
+        signals.update(zip(names.controls, u_act))
+        signals.update(zip(names.outputs, y))
         stop = None if hit is None else {"name": hit.event.stop.name, "signal": hit.event.stop.signal,
                                          "value": hit.event.stop.value, "direction": hit.event.stop.direction,
                                          "s": hit.s}
-        meta = {"model": m.name, "solver": "cvodes", "method": self.opts.method, "rtol": self.opts.rtol,
-                "atol": self.opts.atol, "stop": stop, "parameters": dict(zip(m.parameter_names, self.p.tolist())),
+        meta = {"model": names.model, "solver": "cvodes", "method": self.opts.method, "rtol": self.opts.rtol,
+                "atol": self.opts.atol, "stop": stop, "parameters": dict(zip(names.parameters, self.p.tolist())),
                 "stats": dict(self.stats)}
-        return Trajectory(m.independent.name, samples.S[out], signals,
-                          units={v.name: v.unit for v in variables},
-                          descriptions={v.name: v.description for v in variables}, meta=meta,
+        return Trajectory(names.independent, samples.S[out], signals, units=names.units,
+                          descriptions=names.descriptions, meta=meta,
                           interpolant=None if partial or samples.S.size < 2 else self._interpolant(samples))
 
     def _check_finite(self, samples: _Samples, X, y) -> None:
-        bad = ~(np.all(np.isfinite(X), axis=0) & np.all(np.isfinite(y), axis=0))
-        if not bad.any():
+        if np.isfinite(X).all() and np.isfinite(y).all():
             return
+        bad = ~(np.all(np.isfinite(X), axis=0) & np.all(np.isfinite(y), axis=0))
         i = int(np.argmax(bad))
         names = self.model.state_names + self.model.output_names
         which = [n for n, v in zip(names, np.concatenate([X[:, i], y[:, i]])) if not np.isfinite(v)]
@@ -426,8 +424,8 @@ class _Run:
     def _interpolant(self, samples: _Samples):
         """Values between samples, integrated from the sample before (CVODES accuracy)."""
         S, X, U = samples.S, samples.X, samples.U
-        m = self.model
-        names = m.state_names + m.control_names + m.output_names
+        n = self.system.names
+        names = n.states + n.controls + n.outputs
 
         def interpolant(s):
             k = int(np.clip(np.searchsorted(S, s, side="right") - 1, 0, S.size - 2))

@@ -1,0 +1,219 @@
+"""Benchmark: the Example 7.3.4 arrow with aerotraj (CVODES) against scipy's solve_ivp.
+
+(a) One flight to 100 yd (300 ft) at rtol = atol = 1e-10: aerotraj in range (7.3.37, the
+    run ends at 300 ft), aerotraj in time with ``Stop("x_f", 300)``, and scipy's DOP853
+    and LSODA on 7.3.35 written by hand, stopped by an event. Also aerotraj at rtol 1e-12,
+    whose error is below the best scipy method's at 1e-10 (an equal-accuracy pairing).
+(b) 10,000 flights with dispersed V0 and θ0: aerotraj ``simulate_batch`` (lockstep CVODES
+    in range) and ``flow_function(...).map(n, "thread", 2)`` (each flight with its own
+    error control) against a scipy loop (timed on a subset and scaled, as printed).
+
+Errors are against a tight reference: DOP853 at rtol = atol = 1e-13 on the range form
+7.3.38 written by hand. The error of a flight is the largest of the relative errors of
+its six states at 300 ft (u, w, q, t, z_f, θ). Timings are medians of repeated runs;
+ratios are scipy time / aerotraj time, all measured in this run.
+
+    .venv/bin/python benchmarks/simulate_arrow.py [--flights 10000] [--subset 200]
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from aerotraj.models import ARROW_7_3_4
+from aerotraj.simulate import Stop, flow_function, simulate, simulate_batch
+
+G = ARROW_7_3_4.g
+K0, K1, K2, K3, K4 = (ARROW_7_3_4.constants[k] for k in ("K0", "K1", "K2", "K3", "K4"))
+RANGE = 300.0
+STATES = ("u", "w", "q", "t", "z_f", "theta")
+
+
+def rhs_time(t, y):
+    """7.3.35 by hand."""
+    u, w, q, _, _, th = y
+    s, c = math.sin(th), math.cos(th)
+    return [-K0 * u * u - K1 * w * w - G * s - q * w, -K2 * u * w + G * c + q * u,
+            -K3 * u * w - K4 * q * u, u * c + w * s, -u * s + w * c, q]
+
+
+def rhs_range(x, y):
+    """7.3.38–7.3.39 by hand: states (u, w, q, t, z_f, θ) against x_f."""
+    u, w, q, _, z, th = y
+    d = rhs_time(0.0, [u, w, q, x, z, th])
+    r = d[3]
+    return [d[0] / r, d[1] / r, d[2] / r, 1.0 / r, d[4] / r, d[5] / r]
+
+
+def at_range(t, y):
+    return y[3] - RANGE
+
+
+at_range.terminal, at_range.direction = True, 1
+
+
+def scipy_flight(V0, th0, method, tol):
+    """(u, w, q, t, z_f, θ) at 300 ft: solve_ivp in time, stopped by an event."""
+    sol = solve_ivp(rhs_time, (0.0, 5.0), [V0, 0.0, 0.0, 0.0, 0.0, th0], method=method, rtol=tol, atol=tol,
+                    events=at_range)
+    y = sol.y_events[0][0]
+    return np.array([y[0], y[1], y[2], sol.t_events[0][0], y[4], y[5]])
+
+
+def reference(V0, th0):
+    sol = solve_ivp(rhs_range, (0.0, RANGE), [V0, 0.0, 0.0, 0.0, 0.0, th0], method="DOP853",
+                    rtol=1e-13, atol=1e-13)
+    return sol.y[:, -1]
+
+
+def error(x, ref):
+    return float(np.max(np.abs(np.asarray(x) - ref) / np.abs(ref)))
+
+
+def median_time(fn, repeat):
+    fn()
+    times = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return float(np.median(times))
+
+
+def single_flight(repeat):
+    case = ARROW_7_3_4
+    V0, th0 = case.V0, case.theta0
+    ref = reference(V0, th0)
+    timed = case.model()
+    ranged = timed.with_independent("x_f")
+    x0_range = {**case.initial_state(), "t": 0.0}
+
+    def in_range(tol):
+        return lambda: simulate(ranged, x0_range, span=RANGE, grid=2, rtol=tol, atol=tol)
+
+    def in_time(tol):
+        return lambda: simulate(timed, case.initial_state(), span=5.0, grid=2, stop=Stop("x_f", RANGE, +1),
+                                rtol=tol, atol=tol)
+
+    def final(traj):
+        return [traj.final[n] for n in STATES]
+
+    rows = []
+    for label, make, tol in (("aerotraj, range domain (7.3.37)", in_range, 1e-10),
+                             ("aerotraj, time + Stop(x_f = 300)", in_time, 1e-10),
+                             ("aerotraj, range domain, rtol 1e-12", in_range, 1e-12)):
+        fn = make(tol)
+        rows.append((label, median_time(fn, repeat), error(final(fn()), ref)))
+    for method in ("DOP853", "LSODA"):
+        fn = lambda m=method: scipy_flight(V0, th0, m, 1e-10)     # noqa: E731
+        rows.append((f"scipy {method}, event", median_time(fn, max(repeat // 10, 20)), error(fn(), ref)))
+    scipy_rows = [r for r in rows if r[0].startswith("scipy")]
+    best = min(scipy_rows, key=lambda r: r[1])
+    print(f"(a) one Example 7.3.4 flight to 100 yd, rtol = atol = 1e-10 unless stated "
+          f"(median of {repeat} runs; scipy of {max(repeat // 10, 20)})")
+    print(f"    {'method':38s} {'time [ms]':>10s} {'error':>10s} {'speed-up vs ' + best[0]:>28s}")
+    for label, t, err in rows:
+        print(f"    {label:38s} {t * 1e3:10.3f} {err:10.1e} {best[1] / t:27.1f}x")
+    return rows, best
+
+
+def dispersed(n, seed=7):
+    rng = np.random.default_rng(seed)
+    return rng.normal(210.0, 5.0, n), np.radians(rng.normal(5.0, 0.5, n))
+
+
+def batch(n, subset, repeat):
+    V0, th0 = dispersed(n)
+    ranged = ARROW_7_3_4.model().with_independent("x_f")
+    x0 = {"u": V0, "w": 0.0, "q": 0.0, "t": 0.0, "z_f": 0.0, "theta": th0}
+    check = np.linspace(0, n - 1, min(100, n)).astype(int)
+    refs = np.array([reference(V0[k], th0[k]) for k in check])
+
+    t0 = time.perf_counter()
+    simulate_batch(ranged, x0, span=RANGE)                       # builds and caches the integrator
+    build = time.perf_counter() - t0
+    t_lock = median_time(lambda: simulate_batch(ranged, x0, span=RANGE), repeat)
+    lock = simulate_batch(ranged, x0, span=RANGE)
+    err_lock = max(error([lock[s][k] for s in STATES], r) for k, r in zip(check, refs))
+    tight = dict(span=RANGE, rtol=1e-12, atol=1e-12)
+    t_tight = median_time(lambda: simulate_batch(ranged, x0, **tight), repeat)
+    lock = simulate_batch(ranged, x0, **tight)
+    err_tight = max(error([lock[s][k] for s in STATES], r) for k, r in zip(check, refs))
+
+    flow = flow_function(ranged).map(n, "thread", 2)
+    X0 = np.vstack([V0, 0 * V0, 0 * V0, 0 * V0, 0 * V0, th0])
+    P = np.tile(ranged.parameter_vector()[:, None], (1, n))
+    t_map = median_time(lambda: flow(X0, np.zeros((0, n)), P, 0.0, RANGE), max(repeat // 2, 1))
+    XF = np.asarray(flow(X0, np.zeros((0, n)), P, 0.0, RANGE))
+    err_map = max(error(XF[:, k], r) for k, r in zip(check, refs))
+
+    picks = np.linspace(0, n - 1, subset).astype(int)
+    results = {}
+    for method in ("DOP853", "LSODA"):
+        t0 = time.perf_counter()
+        for k in picks:
+            scipy_flight(V0[k], th0[k], method, 1e-10)
+        per = (time.perf_counter() - t0) / subset
+        err = max(error(scipy_flight(V0[k], th0[k], method, 1e-10), r) for k, r in zip(check[:20], refs[:20]))
+        results[method] = (per * n, err)
+    best_name = min(results, key=lambda m: results[m][0])
+    best_t = results[best_name][0]
+
+    def stacked():                                                # not in the brief's comparison
+        y0 = np.vstack([V0, 0 * V0, 0 * V0, 0 * V0, 0 * V0, th0]).ravel()
+
+        def f(x, y):
+            u, w, q, _, z, th = y.reshape(6, n)
+            s, c = np.sin(th), np.cos(th)
+            r = u * c + w * s
+            return np.concatenate([(-K0 * u * u - K1 * w * w - G * s - q * w) / r,
+                                   (-K2 * u * w + G * c + q * u) / r, (-K3 * u * w - K4 * q * u) / r,
+                                   1.0 / r, (-u * s + w * c) / r, q / r])
+        return solve_ivp(f, (0.0, RANGE), y0, method="DOP853", rtol=1e-10, atol=1e-10).y[:, -1].reshape(6, n)
+
+    t_stack = median_time(stacked, 1)
+    err_stack = max(error(stacked()[:, k], r) for k, r in zip(check, refs))
+
+    print(f"\n(b) {n} flights, V0 ~ N(210, 5) ft/s, θ0 ~ N(5°, 0.5°), to 300 ft, rtol = atol = 1e-10")
+    print(f"    errors: largest over {check.size} flights checked against the reference")
+    print(f"    {'method':52s} {'time [s]':>9s} {'error':>9s} {'speed-up':>9s}")
+    lines = [("aerotraj simulate_batch (lockstep, range domain)", t_lock, err_lock),
+             ("aerotraj simulate_batch, rtol 1e-12", t_tight, err_tight),
+             ("aerotraj flow_function().map(n, 'thread', 2)", t_map, err_map)]
+    for method, (t, err) in results.items():
+        lines.append((f"scipy {method} loop ({subset} flights timed, x{n / subset:.0f})", t, err))
+    for label, t, err in lines:
+        print(f"    {label:52s} {t:9.3f} {err:9.1e} {best_t / t:8.1f}x")
+    print(f"    (lockstep integrator build, once per model and batch size: {build:.2f} s)")
+    print(f"    for reference, outside the comparison asked for: scipy DOP853 on the {n} flights stacked into "
+          f"one vectorised numpy ODE: {t_stack:.3f} s, error {err_stack:.1e} ({best_t / t_stack:.0f}x the loop)")
+    return t_lock, (t_tight, err_tight), best_name, best_t, err_lock, results
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--flights", type=int, default=10_000, help="batch size (default 10000)")
+    parser.add_argument("--subset", type=int, default=200, help="scipy flights timed in (b) (default 200)")
+    parser.add_argument("--repeat", type=int, default=400, help="repetitions of the single flight (default 400)")
+    args = parser.parse_args(argv)
+    rows, best = single_flight(args.repeat)
+    t_lock, (t_tight, err_tight), best_name, best_t, err_lock, results = batch(args.flights, args.subset,
+                                                                                max(args.repeat // 100, 3))
+    print("\ntargets: single flight >= 10x the best scipy method, batch >= 50x, at equal or better accuracy")
+    same_tol = rows[0]
+    matched = rows[2]
+    print(f"    single, same tolerance : {best[1] / same_tol[1]:.1f}x  (error {same_tol[2]:.1e} vs {best[2]:.1e})")
+    print(f"    single, equal accuracy : {best[1] / matched[1]:.1f}x  (aerotraj rtol 1e-12: error {matched[2]:.1e} "
+          f"vs {best[2]:.1e})")
+    print(f"    batch, same tolerance  : {best_t / t_lock:.1f}x  (lockstep error {err_lock:.1e} vs "
+          f"{results[best_name][1]:.1e} for scipy {best_name})")
+    print(f"    batch, equal accuracy  : {best_t / t_tight:.1f}x  (lockstep rtol 1e-12: error {err_tight:.1e})")
+
+
+if __name__ == "__main__":
+    main()
