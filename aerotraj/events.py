@@ -272,19 +272,19 @@ def locate(evaluate: Callable[[float], tuple[float, float, object]], length: flo
         hi, g_hi, r_hi, payload = found
     if g_hi == 0.0:
         return hi, payload
-    return _root(evaluate, lo, g_lo, hi, g_hi, payload, tol)
+    return _root(evaluate, lo, g_lo, hi, g_hi, tol)
 
 
-def _root(evaluate, lo, g_lo, hi, g_hi, payload, tol):
-    """Safeguarded Newton on ``G`` with the bracket ``G(lo) > 0 >= G(hi)``."""
+def _root(evaluate, lo, g_lo, hi, g_hi, tol):
+    """Safeguarded Newton on ``G`` with the bracket ``G(lo) > 0 >= G(hi)``; the last iterate."""
     h = lo + (hi - lo) * g_lo / (g_lo - g_hi)                      # secant start
     g_prev = math.inf
     for _ in range(MAX_ITERATIONS):
         g, r, point = evaluate(h)
         if g > 0:
-            lo, g_lo = h, g
+            lo = h
         else:
-            hi, g_hi, payload = h, g, point
+            hi = h
         if g == 0.0:
             return h, point
         new = h - g / r if r != 0 and math.isfinite(r) else math.nan

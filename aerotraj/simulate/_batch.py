@@ -11,7 +11,7 @@ import numpy as np
 from ..model import Model, ModelInputError
 from ._compiled import Buffered, Options, system
 from ._errors import GuardViolation, SimulationError, cvodes_flag
-from ._run import parameters, span_of
+from ._inputs import parameters, span_of
 
 __all__ = ["flow_function", "simulate_batch"]
 

@@ -1,0 +1,84 @@
+"""The inputs of a run, checked: initial state, parameters, span and output grid.
+
+Every error names the argument of :func:`~aerotraj.simulate.simulate` it is about.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Mapping
+
+import numpy as np
+
+from ..model import Model, ModelInputError
+from ._compiled import default_parameters
+
+__all__ = ["initial_state", "parameters", "span_of"]
+
+
+def initial_state(model: Model, x0):
+    """The state vector and, if ``x0`` names the independent variable, its start value."""
+    s0 = None
+    if isinstance(x0, Mapping) and model.independent.name in x0:
+        x0 = dict(x0)
+        s0 = _number(x0.pop(model.independent.name), f"x0: {model.independent.name!r} (the independent variable)")
+    try:
+        return model.state_vector(x0), s0
+    except ModelInputError as err:
+        raise ModelInputError(f"x0: {err}") from None
+
+
+def parameters(model: Model, p) -> np.ndarray:
+    """The parameter vector (defaults overridden by ``p``), errors naming ``p``."""
+    try:
+        return default_parameters(model) if p is None else model.parameter_vector(p)
+    except ModelInputError as err:
+        raise ModelInputError(f"p: {err}") from None
+
+
+def _number(value, what: str) -> float:
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        raise ModelInputError(f"{what} must be a number, got {value!r}") from None
+    if not math.isfinite(value):
+        raise ModelInputError(f"{what} must be finite, got {value}")
+    return value
+
+
+def span_of(model: Model, span, grid, s0_x0):
+    """``(s0, s1, points)``: the run and the explicit output points (None for ``grid=n``)."""
+    indep = model.independent
+    points = None
+    if isinstance(grid, (int, np.integer)) and not isinstance(grid, bool):
+        if grid < 2:
+            raise ModelInputError(f"grid: at least 2 output points are needed, got {grid}")
+    else:
+        try:
+            points = np.asarray(grid, dtype=float).reshape(-1)
+        except (TypeError, ValueError):
+            points = np.zeros(0)
+        if points.size == 0 or not np.all(np.isfinite(points)) or np.any(np.diff(points) <= 0):
+            raise ModelInputError(f"grid: give a number of points or a finite, strictly increasing array of "
+                                  f"{indep.name} values, got {grid!r}")
+    if span is None:
+        if points is None:
+            raise ModelInputError(f"span: give the final value of {indep.name} [{indep.unit}] "
+                                  f"({indep.description}); with stop conditions, the longest run to search")
+        s0, s1 = (points[0] if s0_x0 is None else s0_x0), points[-1]
+    else:
+        ends = np.atleast_1d(np.asarray(span, dtype=object))
+        if ends.ndim != 1 or ends.size not in (1, 2):
+            raise ModelInputError(f"span: give s_end or (s0, s_end), got {span!r}")
+        s1 = _number(ends[-1], "span: the final value")
+        s0 = _number(ends[0], "span: the start") if ends.size == 2 else (0.0 if s0_x0 is None else s0_x0)
+        if ends.size == 2 and s0_x0 is not None and s0_x0 != s0:
+            raise ModelInputError(f"span starts at {s0:g} but x0 gives {indep.name} = {s0_x0:g}; give it once")
+    s0, s1 = float(s0), float(s1)
+    if not s1 > s0:
+        raise ModelInputError(f"span: the run from {indep.name} = {s0:g} to {s1:g} is empty or backwards; "
+                              f"the final value must be greater than the start")
+    if points is not None and (points[0] < s0 or points[-1] > s1):
+        raise ModelInputError(f"grid: the points {points[0]:g} .. {points[-1]:g} leave the span "
+                              f"[{s0:g}, {s1:g}] of {indep.name}")
+    return s0, s1, points
