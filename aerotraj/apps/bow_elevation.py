@@ -117,6 +117,7 @@ def run(args: argparse.Namespace) -> int:
             ["angle of attack at the target [deg]", f"{record['alpha_deg']:.5f}"],
             ["re-simulated miss (CVODES) [in]", f"{record['miss_in']:.3e}"],
         ]))
+        print(result.message)
     else:
         print(f"{PROG}: no answer: {result.message}")
     if args.out is not None:

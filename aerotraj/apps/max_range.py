@@ -49,6 +49,7 @@ def run(args: argparse.Namespace) -> int:
             ["time of flight [s]", f"{result.time_of_flight:.5f}"],
             ["re-simulated miss (CVODES) [in]", f"{record['miss_in']:.3e}"],
         ]))
+        print(result.message)
     else:
         print(f"{PROG}: no answer: {result.message}")
     if args.out is not None:

@@ -35,6 +35,8 @@ __all__ = ["ProjectileLaunch", "LaunchResult", "launch_state"]
 ELEVATION_LIMITS = (math.radians(-80.0), math.radians(89.5))
 #: The span the target mesh is sized for [ft] (100 yd); longer ranges get proportionally more intervals.
 TARGET_SPAN = 300.0
+#: Largest angle of attack [rad] the small-angle projectile model (7.3.34, α ≈ w/u) is trusted to.
+SMALL_ALPHA = math.radians(15.0)
 
 
 def launch_state(V0, theta0, V_wx=0.0, V_wz=0.0) -> dict:
@@ -158,6 +160,9 @@ class ProjectileLaunch:
         ``z_f = −H`` (used for the high arc, whose steep descent the range domain
         resolves poorly: ``dx_f/dt → 0``).
         ``"max_range"``: range domain, span ``0 → R`` with ``R`` a decision, maximised.
+        ``"max_height"``: range domain, span ``0 → R`` (data), the height at ``R``
+        maximised: the launch angle whose flight touches the envelope of all flights at
+        ``R``, which separates the low arc from the high one.
         """
         if kind == "target_time":
             ocp = OptimalControlProblem(self.time_model, **self._time_mesh)
@@ -169,8 +174,8 @@ class ProjectileLaunch:
             ocp.final("x_f", equals=R, name="range")
             ocp.final("z_f", equals=-H, name="height")
             return ocp
-        if kind not in ("target", "max_range"):
-            raise ProblemError(f"kind must be 'target', 'target_time' or 'max_range', got {kind!r}")
+        if kind not in ("target", "max_range", "max_height"):
+            raise ProblemError(f"kind must be 'target', 'target_time', 'max_range' or 'max_height', got {kind!r}")
         mesh = self._range_mesh if kind == "max_range" else self._mesh
         ocp = OptimalControlProblem(self.model, **{**mesh, "intervals": intervals or mesh["intervals"]})
         H, V0, theta0 = self._common(ocp)
@@ -181,7 +186,10 @@ class ProjectileLaunch:
             R = ocp.data("R", 300.0, unit="ft", description="target range")
         ocp.span(0.0, R)
         ocp.initial_state({**launch_state(V0, theta0, ocp["V_wx"], ocp["V_wz"]), "t": 0.0, "z_f": 0.0})
-        ocp.final("z_f", equals=-H, name="height")
+        if kind == "max_height":
+            ocp.maximize(terminal=-self.model["z_f"])
+        else:
+            ocp.final("z_f", equals=-H, name="height")
         return ocp
 
     def solver(self, kind: str, intervals: int | None = None):
@@ -285,10 +293,17 @@ class ProjectileLaunch:
         return {**guess, "theta0": theta, "T": float(t[-1])}
 
     @staticmethod
-    def vacuum_elevation(R: float, V0: float, g: float, arc: str) -> float:
-        """Vacuum elevation for range ``R`` on level ground: ½ asin(gR/V0²), or 90° minus it [rad]."""
-        low = 0.5 * math.asin(min(1.0, g * R / V0**2))
-        return low if arc == "low" else 0.5 * math.pi - low
+    def vacuum_elevation(R: float, V0: float, g: float, arc: str, H: float = 0.0) -> float:
+        """Vacuum elevation that reaches height ``H`` at range ``R`` [rad] (a guess).
+
+        ``tan θ0 = (V0² ∓ sqrt(V0⁴ − g (g R² + 2 H V0²))) / (g R)`` (low arc −, high +);
+        on level ground ½ asin(gR/V0²) and 90° minus it. Out of vacuum reach: 45°.
+        """
+        disc = V0**4 - g * (g * R**2 + 2.0 * H * V0**2)
+        if disc < 0.0:
+            return 0.25 * math.pi
+        root = math.sqrt(disc)
+        return math.atan((V0**2 - root if arc == "low" else V0**2 + root) / (g * R))
 
     # -- answers -----------------------------------------------------------------------------
     def _data(self, height, speed, wind):
@@ -319,10 +334,13 @@ class ProjectileLaunch:
         solver = self.solver("max_range")
         sol = solver.solve(data) if solver.last is not None else None
         if sol is None or not sol.success:                       # no (or a poor) warm start: simulate one
-            guess = self.simulated_guess(math.radians(40.0), data)
-            if guess is None:
-                return LaunchResult(False, f"the arrow launched at 40° does not come down to the target height "
-                                           f"{data['H']:.4g} ft (above its apex?): no range to maximise",
+            for degrees in (40.0, 55.0, 70.0, 85.0):          # the first launch that reaches the height
+                guess = self.simulated_guess(math.radians(degrees), data)
+                if guess is not None:
+                    break
+            else:
+                return LaunchResult(False, f"the target height {data['H']:.4g} ft is out of reach: no launch "
+                                           f"from 40° to 85° at {data['V0']:.4g} ft/s comes down through it",
                                     math.nan, math.nan, data["H"])
             sol = solver.solve(data, guess=guess)
         result = self._answer(sol, data, sol.parameters["R"], what="maximum range")
@@ -346,13 +364,16 @@ class ProjectileLaunch:
         wind : float
             Constant horizontal wind [ft/s], headwind positive.
         arc : {"low", "high"}
-            Below or above the angle of maximum range.
+            Below or above the launch angle whose flight reaches the highest point at
+            ``range`` (:meth:`envelope`; on level ground both arcs also lie on either
+            side of the angle of maximum range).
 
         Returns
         -------
         LaunchResult
             ``success=False`` with the maximum range and its angle when the target is
-            beyond reach.
+            beyond reach (and the highest point reachable at ``range`` when it is too
+            high).
         """
         if arc not in ("low", "high"):
             raise ProblemError(f"arc must be 'low' or 'high', got {arc!r}")
@@ -361,18 +382,28 @@ class ProjectileLaunch:
         data = self._data(height, speed, wind)
         best = self.max_range(height=height, speed=speed, wind=wind)
         if not best.success:
-            return replace(best, message=f"could not find the maximum range to pick the {arc} arc: "
-                                          f"{best.message}")
+            return replace(best, message=f"no {arc}-arc answer: {best.message}")
         R_max, theta_max = best.max_range
+        reach = (f"the maximum range {convert(R_max, 'ft', 'yd'):.2f} yd (reached at θ0 = "
+                 f"{math.degrees(theta_max):.4f}°)")
         if range > R_max:
-            return LaunchResult(False, f"target at {convert(range, 'ft', 'yd'):.2f} yd is beyond the maximum "
-                                       f"range {convert(R_max, 'ft', 'yd'):.2f} yd (reached at θ0 = "
-                                       f"{math.degrees(theta_max):.4f}°)", math.nan, range, height,
-                                max_range=best.max_range)
-        lo, hi = (ELEVATION_LIMITS[0], theta_max) if arc == "low" else (theta_max, ELEVATION_LIMITS[1])
+            return LaunchResult(False, f"target at {convert(range, 'ft', 'yd'):.2f} yd is beyond {reach}",
+                                math.nan, range, height, max_range=best.max_range)
+        envelope = self.envelope(range, data)
+        separator = theta_max
+        if envelope is not None:
+            separator, top = envelope
+            if height > top:
+                return LaunchResult(False, f"target {convert(height, 'ft', 'in'):.4g} in high at "
+                                           f"{convert(range, 'ft', 'yd'):.2f} yd is above the highest point any "
+                                           f"launch reaches there, {convert(top, 'ft', 'in'):.6g} in (at θ0 = "
+                                           f"{math.degrees(separator):.4f}°); at this height {reach}",
+                                    math.nan, range, height, max_range=best.max_range)
+        lo, hi = (ELEVATION_LIMITS[0], separator) if arc == "low" else (separator, ELEVATION_LIMITS[1])
         if arc == "low":
             margin = 0.1 * (hi - lo)
-            theta_g = min(max(self.vacuum_elevation(range, data["V0"], self.case.g, arc), lo + margin), hi - margin)
+            theta_g = self.vacuum_elevation(range, data["V0"], self.case.g, arc, data["H"])
+            theta_g = min(max(theta_g, lo + margin), hi - margin)
             solver = self.solver("target", self.target_intervals(range))
             guess = self.vacuum_guess(theta_g, data["V0"], wind)
         else:
@@ -386,6 +417,18 @@ class ProjectileLaunch:
         sol = solver.solve({**data, "R": float(range)}, guess=guess, bounds={"theta0": (lo, hi)})
         result = self._answer(sol, data, float(range), what=f"{arc}-arc elevation")
         return replace(result, max_range=best.max_range)
+
+    def envelope(self, range: float, data: dict) -> tuple[float, float] | None:
+        """``(θ0, height)`` of the highest point any launch reaches at ``range`` [rad, ft].
+
+        The flight at that θ0 touches the envelope of all flights there: targets below
+        it are reached by a low arc (smaller θ0) and a high arc (larger θ0). None if the
+        NLP does not converge (near-vertical launches at very short range).
+        """
+        solver = self.solver("max_height", self.target_intervals(range))
+        theta_g = min(math.atan(data["V0"] ** 2 / (self.case.g * range)), math.radians(85.0))   # vacuum
+        sol = solver.solve({**data, "R": float(range)}, guess=self.vacuum_guess(theta_g, data["V0"]))
+        return (sol.parameters["theta0"], -sol.final_state["z_f"]) if sol.success else None
 
     def resolve(self, range: float, *, height: float = 0.0, speed: float | None = None,
                 wind: float = 0.0) -> LaunchResult:
@@ -411,7 +454,11 @@ class ProjectileLaunch:
         if not sol.success:
             return LaunchResult(False, f"{what}: {sol.message}", math.nan, R, data["H"], solution=sol)
         end = sol.trajectory.final
-        return LaunchResult(True, f"{what}: {sol.message}", sol.parameters["theta0"], R, data["H"],
+        alpha = float(np.max(np.abs(sol.trajectory["alpha"])))
+        note = "" if alpha <= SMALL_ALPHA else (
+            f"; note: |α| reaches {math.degrees(alpha):.1f}° on this flight, but 7.3.33–7.3.35 assume a small "
+            f"angle of attack: the answer holds for the model, not for a real arrow")
+        return LaunchResult(True, f"{what}: {sol.message}{note}", sol.parameters["theta0"], R, data["H"],
                             time_of_flight=end["t"], speed=end["V"], theta=end["theta"], alpha=end["alpha"],
                             solution=sol)
 

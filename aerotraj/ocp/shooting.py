@@ -69,7 +69,7 @@ class ShootingSolver:
     """
 
     def __init__(self, problem: OptimalControlProblem, *, rtol: float = 1e-12, atol: float = 1e-12,
-                 tol: float = 1e-9, method: str = "adams"):
+                 tol: float = 1e-8, method: str = "adams"):
         problem.validate()
         m = problem.model
         if m.nu:
@@ -144,8 +144,10 @@ class ShootingSolver:
         names = [c.name for c in self.problem.final_conditions]
         residuals = dict(zip(names, np.asarray(self._residual(root, D)).reshape(-1).tolist()))
         ok = bool(stats.get("success", False)) and np.all(np.isfinite(root))
+        worst = max((abs(v) for v in residuals.values()), default=0.0)
         message = ("Newton (CVODES shooting) converged" if ok else
-                   f"Newton (CVODES shooting) failed: {stats.get('return_status', 'unknown')}; try another "
-                   f"guess of {', '.join(self.decision_names)}")
+                   f"Newton (CVODES shooting) failed ({stats.get('return_status') or 'no convergence'}, largest "
+                   f"residual {worst:.3g} after {stats.get('iter_count', '?')} iterations); try another guess "
+                   f"of {', '.join(self.decision_names)} or a looser tol")
         return ShootingResult(ok, message, dict(zip(self.decision_names, root.tolist())),
                               dict(zip(self.problem.model.state_names, xf.tolist())), residuals, elapsed)
