@@ -84,6 +84,13 @@ def test_vacuum_elevations_are_the_closed_form():
     low = 0.5 * math.asin(G * R100 / 210.0**2)
     assert vacuum.elevation(R100, arc="low").elevation == pytest.approx(low, abs=1e-11)
     assert vacuum.elevation(R100, arc="high").elevation == pytest.approx(0.5 * math.pi - low, abs=1e-10)
+    # the envelope of vacuum flights: y = V0²/2g − g x²/2V0², touched by tan θ0 = V0²/(g x)
+    theta, top = vacuum.envelope(R100)
+    assert theta == pytest.approx(math.atan(210.0**2 / (G * R100)), abs=1e-9)
+    assert top == pytest.approx(210.0**2 / (2 * G) - G * R100**2 / (2 * 210.0**2), rel=1e-10)
+    raised = vacuum.elevation(R100, height=100.0)             # tan θ0 = (V0² − √(V0⁴ − g(gR² + 2HV0²)))/gR
+    exact = math.atan((210.0**2 - math.sqrt(210.0**4 - G * (G * R100**2 + 200.0 * 210.0**2))) / (G * R100))
+    assert raised.elevation == pytest.approx(exact, abs=1e-10)
     best = vacuum.max_range()
     assert math.degrees(best.elevation) == pytest.approx(45.0, abs=1e-8)
     assert best.range == pytest.approx(210.0**2 / G, rel=1e-10)
@@ -104,6 +111,20 @@ def test_error_falls_at_the_order_of_the_scheme(points, degree):
     print(f"{points} d={degree}: errors {['%.2e' % e for e in errors]}, observed order {observed:.2f}, "
           f"theoretical {expected}")
     assert abs(observed - expected) < 0.5
+
+
+def test_raised_target_both_arcs_above_the_maximum_range_angle(launch):
+    # 333 ft up at 50 yd: the low arc meets it climbing, above θ* of the maximum range at that height
+    R, H = 150.0, 4000.0 / 12
+    best = launch.max_range(height=H)
+    low, high = launch.elevation(R, height=H), launch.elevation(R, height=H, arc="high")
+    assert low.success and high.success, (low.message, high.message)
+    assert best.elevation < low.elevation < high.elevation
+    assert low.theta > 0 > high.theta                        # climbing through the target / coming down
+    for res, kind, guess in ((low, "target", {"theta0": low.elevation}),
+                             (high, "target_time", {"theta0": high.elevation, "T": high.time_of_flight})):
+        ref = ShootingSolver(launch.statement(kind)).solve({"R": R, "H": H}, guess=guess)
+        assert math.degrees(res.elevation - ref.parameters["theta0"]) == pytest.approx(0.0, abs=1e-6)
 
 
 def test_unreachable_target_reports_the_maximum_range(launch):

@@ -372,8 +372,7 @@ class ProjectileLaunch:
         -------
         LaunchResult
             ``success=False`` with the maximum range and its angle when the target is
-            beyond reach (and the highest point reachable at ``range`` when it is too
-            high).
+            beyond reach.
         """
         if arc not in ("low", "high"):
             raise ProblemError(f"arc must be 'low' or 'high', got {arc!r}")
@@ -389,16 +388,10 @@ class ProjectileLaunch:
         if range > R_max:
             return LaunchResult(False, f"target at {convert(range, 'ft', 'yd'):.2f} yd is beyond {reach}",
                                 math.nan, range, height, max_range=best.max_range)
-        envelope = self.envelope(range, data)
-        separator = theta_max
-        if envelope is not None:
-            separator, top = envelope
-            if height > top:
-                return LaunchResult(False, f"target {convert(height, 'ft', 'in'):.4g} in high at "
-                                           f"{convert(range, 'ft', 'yd'):.2f} yd is above the highest point any "
-                                           f"launch reaches there, {convert(top, 'ft', 'in'):.6g} in (at θ0 = "
-                                           f"{math.degrees(separator):.4f}°); at this height {reach}",
-                                    math.nan, range, height, max_range=best.max_range)
+        # inside the maximum range at this height the target is below the envelope of all flights
+        # (the envelope falls with range, to H at R_max); the flight touching it at `range` parts the arcs
+        envelope = self.envelope(range, speed=speed, wind=wind)
+        separator = theta_max if envelope is None else envelope[0]
         lo, hi = (ELEVATION_LIMITS[0], separator) if arc == "low" else (separator, ELEVATION_LIMITS[1])
         if arc == "low":
             margin = 0.1 * (hi - lo)
@@ -418,13 +411,22 @@ class ProjectileLaunch:
         result = self._answer(sol, data, float(range), what=f"{arc}-arc elevation")
         return replace(result, max_range=best.max_range)
 
-    def envelope(self, range: float, data: dict) -> tuple[float, float] | None:
+    def envelope(self, range: float, *, speed: float | None = None, wind: float = 0.0
+                 ) -> tuple[float, float] | None:
         """``(θ0, height)`` of the highest point any launch reaches at ``range`` [rad, ft].
 
         The flight at that θ0 touches the envelope of all flights there: targets below
         it are reached by a low arc (smaller θ0) and a high arc (larger θ0). None if the
         NLP does not converge (near-vertical launches at very short range).
+
+        Parameters
+        ----------
+        range : float
+            Downrange distance [ft].
+        speed, wind
+            As for :meth:`elevation`.
         """
+        data = self._data(0.0, speed, wind)
         solver = self.solver("max_height", self.target_intervals(range))
         theta_g = min(math.atan(data["V0"] ** 2 / (self.case.g * range)), math.radians(85.0))   # vacuum
         sol = solver.solve({**data, "R": float(range)}, guess=self.vacuum_guess(theta_g, data["V0"]))
