@@ -76,13 +76,25 @@ def error(x, ref):
 
 
 def median_time(fn, repeat):
-    fn()
-    times = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
+    return median_times({"": fn}, repeat)[""]
+
+
+def median_times(fns, rounds, block=None):
+    """Median wall time per call of each function, timed in interleaved rounds so that a
+    change of machine load affects all of them alike; in each round a function runs
+    ``block[name]`` times in a row (default 1) and the mean of that block is one sample."""
+    block = block or {}
+    for fn in fns.values():
         fn()
-        times.append(time.perf_counter() - t0)
-    return float(np.median(times))
+    times = {k: [] for k in fns}
+    for _ in range(rounds):
+        for k, fn in fns.items():
+            reps = block.get(k, 1)
+            t0 = time.perf_counter()
+            for _ in range(reps):
+                fn()
+            times[k].append((time.perf_counter() - t0) / reps)
+    return {k: float(np.median(v)) for k, v in times.items()}
 
 
 def single_flight(repeat):
@@ -103,19 +115,18 @@ def single_flight(repeat):
     def final(traj):
         return [traj.final[n] for n in STATES]
 
-    rows = []
-    for label, make, tol in (("aerotraj, range domain (7.3.37)", in_range, 1e-10),
-                             ("aerotraj, time + Stop(x_f = 300)", in_time, 1e-10),
-                             ("aerotraj, range domain, rtol 1e-12", in_range, 1e-12)):
-        fn = make(tol)
-        rows.append((label, median_time(fn, repeat), error(final(fn()), ref)))
+    fns = {"aerotraj, range domain (7.3.37)": in_range(1e-10),
+           "aerotraj, time + Stop(x_f = 300)": in_time(1e-10),
+           "aerotraj, range domain, rtol 1e-12": in_range(1e-12)}
     for method in ("DOP853", "LSODA"):
-        fn = lambda m=method: scipy_flight(V0, th0, m, 1e-10)     # noqa: E731
-        rows.append((f"scipy {method}, event", median_time(fn, max(repeat // 10, 20)), error(fn(), ref)))
+        fns[f"scipy {method}, event"] = lambda m=method: scipy_flight(V0, th0, m, 1e-10)
+    times = median_times(fns, repeat, block={k: 10 for k in fns if k.startswith("aerotraj")})
+    rows = [(label, times[label], error(fn() if label.startswith("scipy") else final(fn()), ref))
+            for label, fn in fns.items()]
     scipy_rows = [r for r in rows if r[0].startswith("scipy")]
     best = min(scipy_rows, key=lambda r: r[1])
     print(f"(a) one Example 7.3.4 flight to 100 yd, rtol = atol = 1e-10 unless stated "
-          f"(median of {repeat} runs; scipy of {max(repeat // 10, 20)})")
+          f"(medians of {repeat} interleaved rounds: 10 aerotraj runs, 1 scipy run each)")
     print(f"    {'method':38s} {'time [ms]':>10s} {'error':>10s} {'speed-up vs ' + best[0]:>28s}")
     for label, t, err in rows:
         print(f"    {label:38s} {t * 1e3:10.3f} {err:10.1e} {best[1] / t:27.1f}x")
@@ -137,28 +148,34 @@ def batch(n, subset, repeat):
     t0 = time.perf_counter()
     simulate_batch(ranged, x0, span=RANGE)                       # builds and caches the integrator
     build = time.perf_counter() - t0
-    t_lock = median_time(lambda: simulate_batch(ranged, x0, span=RANGE), repeat)
+    tight = dict(span=RANGE, rtol=1e-12, atol=1e-12)
+    simulate_batch(ranged, x0, **tight)
+    picks = np.linspace(0, n - 1, subset).astype(int)
+    chunks = np.array_split(picks, repeat)
+
+    def scipy_loop(method):
+        chunk = iter(chunks * 2)                                     # a different chunk each round
+        return lambda: [scipy_flight(V0[k], th0[k], method, 1e-10) for k in next(chunk)]
+
+    times = median_times({"lock": lambda: simulate_batch(ranged, x0, span=RANGE),
+                          "tight": lambda: simulate_batch(ranged, x0, **tight),
+                          "DOP853": scipy_loop("DOP853"), "LSODA": scipy_loop("LSODA")}, repeat)
+    t_lock, t_tight = times["lock"], times["tight"]
     lock = simulate_batch(ranged, x0, span=RANGE)
     err_lock = max(error([lock[s][k] for s in STATES], r) for k, r in zip(check, refs))
-    tight = dict(span=RANGE, rtol=1e-12, atol=1e-12)
-    t_tight = median_time(lambda: simulate_batch(ranged, x0, **tight), repeat)
     lock = simulate_batch(ranged, x0, **tight)
     err_tight = max(error([lock[s][k] for s in STATES], r) for k, r in zip(check, refs))
 
     flow = flow_function(ranged).map(n, "thread", 2)
     X0 = np.vstack([V0, 0 * V0, 0 * V0, 0 * V0, 0 * V0, th0])
     P = np.tile(ranged.parameter_vector()[:, None], (1, n))
-    t_map = median_time(lambda: flow(X0, np.zeros((0, n)), P, 0.0, RANGE), max(repeat // 2, 1))
+    t_map = median_time(lambda: flow(X0, np.zeros((0, n)), P, 0.0, RANGE), 1)
     XF = np.asarray(flow(X0, np.zeros((0, n)), P, 0.0, RANGE))
     err_map = max(error(XF[:, k], r) for k, r in zip(check, refs))
 
-    picks = np.linspace(0, n - 1, subset).astype(int)
     results = {}
     for method in ("DOP853", "LSODA"):
-        t0 = time.perf_counter()
-        for k in picks:
-            scipy_flight(V0[k], th0[k], method, 1e-10)
-        per = (time.perf_counter() - t0) / subset
+        per = times[method] / np.mean([c.size for c in chunks])
         err = max(error(scipy_flight(V0[k], th0[k], method, 1e-10), r) for k, r in zip(check[:20], refs[:20]))
         results[method] = (per * n, err)
     best_name = min(results, key=lambda m: results[m][0])
@@ -186,7 +203,7 @@ def batch(n, subset, repeat):
              ("aerotraj simulate_batch, rtol 1e-12", t_tight, err_tight),
              ("aerotraj flow_function().map(n, 'thread', 2)", t_map, err_map)]
     for method, (t, err) in results.items():
-        lines.append((f"scipy {method} loop ({subset} flights timed, x{n / subset:.0f})", t, err))
+        lines.append((f"scipy {method} loop ({subset} flights timed, scaled x{n / subset:.0f})", t, err))
     for label, t, err in lines:
         print(f"    {label:52s} {t:9.3f} {err:9.1e} {best_t / t:8.1f}x")
     print(f"    (lockstep integrator build, once per model and batch size: {build:.2f} s)")
@@ -199,11 +216,10 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--flights", type=int, default=10_000, help="batch size (default 10000)")
     parser.add_argument("--subset", type=int, default=200, help="scipy flights timed in (b) (default 200)")
-    parser.add_argument("--repeat", type=int, default=400, help="repetitions of the single flight (default 400)")
+    parser.add_argument("--repeat", type=int, default=100, help="rounds of single flights (default 100)")
     args = parser.parse_args(argv)
     rows, best = single_flight(args.repeat)
-    t_lock, (t_tight, err_tight), best_name, best_t, err_lock, results = batch(args.flights, args.subset,
-                                                                                max(args.repeat // 100, 3))
+    t_lock, (t_tight, err_tight), best_name, best_t, err_lock, results = batch(args.flights, args.subset, 5)
     print("\ntargets: single flight >= 10x the best scipy method, batch >= 50x, at equal or better accuracy")
     same_tol = rows[0]
     matched = rows[2]
