@@ -124,90 +124,101 @@ def aerosandbox_elevation(N=100):
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--repeat", type=int, default=20, help="repetitions per timing (default 20)")
+    parser.add_argument("--repeat", type=int, default=20, help="rounds of timings (default 20)")
     args = parser.parse_args(argv)
     n = args.repeat
 
     # reference: CVODES shooting, and its own uncertainty (Adams vs BDF)
-    launch = ProjectileLaunch()
-    statement = launch.statement("target")
-    reference = ShootingSolver(statement).solve({"R": R}, guess={"theta0": 0.12}).parameters["theta0"]
+    statement = ProjectileLaunch().statement("target")
+    shooter = ShootingSolver(statement)
+    reference = shooter.solve({"R": R}, guess={"theta0": 0.12}).parameters["theta0"]
     bdf = ShootingSolver(statement, method="bdf", rtol=1e-13, atol=1e-13).solve(
         {"R": R}, guess={"theta0": 0.12}).parameters["theta0"]
 
     def err_deg(theta):
         return abs(math.degrees(theta - reference))
 
-    aerotraj_build_and_solve()                        # load plugins and caches once, untimed
-    rows = []
-    models, builds, solves = [], [], []
-    for _ in range(n):                          # model, NLP build and first solve timed separately, each run
-        tic = time.perf_counter()
-        L = ProjectileLaunch()                  # the 7.3.35 model and its range-domain form (7.3.37)
-        t1 = time.perf_counter()
-        solver = L.solver("target")             # problem statement and NLP
-        t2 = time.perf_counter()
-        first = aerotraj_first_solve(L, solver)
-        t3 = time.perf_counter()
-        models.append(t1 - tic)
-        builds.append(t2 - t1)
-        solves.append(t3 - t2)
-    t_model, t_build, t_first = (statistics.median(v) for v in (models, builds, solves))
-    t_total = statistics.median([b + f for b, f in zip(builds, solves)])
-    t_with_model = statistics.median([m + b + f for m, b, f in zip(models, builds, solves)])
-    assert first.success, first.message
-    e_first = err_deg(first.parameters["theta0"])
-    rows.append(("aerotraj model (7.3.35, range domain)", t_model, None))
-    rows.append(("aerotraj NLP build (statement + transcription)", t_build, None))
-    rows.append(("aerotraj first solve (vacuum guess)", t_first, e_first))
-    rows.append(("aerotraj NLP build + first solve", t_total, e_first))
-    rows.append(("aerotraj model + NLP build + first solve", t_with_model, e_first))
-    aerotraj_first_solve(L, solver)
-    ranges = iter([R + 30.0 * ((k % 2) * 2 - 1) for k in range(10 * n)])
-    t_warm, warm = timed(lambda: solver.solve({"R": next(ranges)}), 5 * n)
-    solver.solve({"R": R})
-    back = solver.solve({"R": R})
-    rows.append(("aerotraj warm re-solve, new range", t_warm, err_deg(back.parameters["theta0"])))
-    t_app, app = timed(lambda: ProjectileLaunch().elevation(R), max(3, n // 4))
-    rows.append(("aerotraj elevation() incl. max range", t_app, err_deg(app.elevation)))
-
-    t_shoot_build, shooter = timed(lambda: ShootingSolver(statement), max(3, n // 4))
-    t_shoot, shot = timed(lambda: shooter.solve({"R": R}, guess={"theta0": 0.12}), n)
-    rows.append(("CVODES shooting (build)", t_shoot_build, None))
-    rows.append(("CVODES shooting (solve)", t_shoot, err_deg(shot.parameters["theta0"])))
-
-    scipy_times = {}
+    # untimed warm-up (plugins, caches) and the loosest scipy tolerance meeting the target
+    aerotraj_build_and_solve()
+    tolerance = {}
     for method in ("DOP853", "RK45"):                 # scipy's most efficient at tight tolerances; its default
-        for rtol in (1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12):     # the loosest that meets the target
-            if err_deg(scipy_elevation(rtol, method)) <= TARGET_DEG:
-                break
-        t_scipy, theta = timed(lambda: scipy_elevation(rtol, method), max(3, n // 4))
-        scipy_times[method] = t_scipy
-        rows.append((f"scipy solve_ivp {method} rtol {rtol:.0e} + brentq", t_scipy, err_deg(theta)))
-
+        tolerance[method] = next(rtol for rtol in (1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12)
+                                 if err_deg(scipy_elevation(rtol, method)) <= TARGET_DEG)
     have_asb = importlib.util.find_spec("aerosandbox") is not None
     if have_asb:
         with warnings.catch_warnings():              # AeroSandbox's import notices are not ours
             warnings.simplefilter("ignore")
             aerosandbox_elevation()
-            t_asb, theta = timed(aerosandbox_elevation, max(3, n // 4))
-        rows.append(("AeroSandbox Opti, Simpson, N=100 (build + solve)", t_asb, err_deg(theta)))
+
+    # the methods run in turn within each round, so a busy machine slows them alike
+    times = {k: [] for k in ("model", "build", "first", "total", "with_model", "shoot", "DOP853", "RK45", "asb")}
+    errors = {}
+    for _ in range(n):
+        tic = time.perf_counter()
+        L = ProjectileLaunch()                       # the 7.3.35 model and its range-domain form (7.3.37)
+        t1 = time.perf_counter()
+        solver = L.solver("target")                  # problem statement and NLP
+        t2 = time.perf_counter()
+        first = aerotraj_first_solve(L, solver)
+        t3 = time.perf_counter()
+        assert first.success, first.message
+        for key, value in (("model", t1 - tic), ("build", t2 - t1), ("first", t3 - t2), ("total", t3 - t1),
+                           ("with_model", t3 - tic)):
+            times[key].append(value)
+        errors["first"] = err_deg(first.parameters["theta0"])
+        t, shot = timed(lambda: shooter.solve({"R": R}, guess={"theta0": 0.12}), 1)
+        times["shoot"].append(t)
+        errors["shoot"] = err_deg(shot.parameters["theta0"])
+        for method in ("DOP853", "RK45"):
+            t, theta = timed(lambda: scipy_elevation(tolerance[method], method), 1)
+            times[method].append(t)
+            errors[method] = err_deg(theta)
+        if have_asb:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                t, theta = timed(aerosandbox_elevation, 1)
+            times["asb"].append(t)
+            errors["asb"] = err_deg(theta)
+    med = {k: statistics.median(v) for k, v in times.items() if v}
+
+    # warm re-solves for alternating new ranges on one NLP, and the app's whole call
+    aerotraj_first_solve(L, solver)
+    ranges = iter([R + 30.0 * ((k % 2) * 2 - 1) for k in range(10 * n)])
+    med["warm"], _ = timed(lambda: solver.solve({"R": next(ranges)}), 5 * n)
+    errors["warm"] = err_deg(solver.solve({"R": R}).parameters["theta0"])
+    med["app"], app = timed(lambda: ProjectileLaunch().elevation(R), max(3, n // 4))
+    errors["app"] = err_deg(app.elevation)
+    med["shoot_build"], _ = timed(lambda: ShootingSolver(statement), max(3, n // 4))
+
+    rows = [("aerotraj model (7.3.35, range domain)", "model", None),
+            ("aerotraj NLP build (statement + transcription)", "build", None),
+            ("aerotraj first solve (vacuum guess)", "first", "first"),
+            ("aerotraj NLP build + first solve", "total", "first"),
+            ("aerotraj model + NLP build + first solve", "with_model", "first"),
+            ("aerotraj warm re-solve, new range", "warm", "warm"),
+            ("aerotraj elevation() incl. max range and envelope", "app", "app"),
+            ("CVODES shooting (build)", "shoot_build", None),
+            ("CVODES shooting (solve)", "shoot", "shoot")]
+    rows += [(f"scipy solve_ivp {m} rtol {tolerance[m]:.0e} + brentq", m, m) for m in ("DOP853", "RK45")]
+    if have_asb:
+        rows.append(("AeroSandbox Opti, Simpson, N=100 (build + solve)", "asb", "asb"))
 
     print(f"bow elevation, Example 7.3.4 arrow, target at 100 yd: θ0 = {math.degrees(reference):.10f}° "
           f"(CVODES shooting; Adams vs BDF {err_deg(bdf):.1e}°)")
     print(f"aerotraj NLP: {solver.n_variables} variables, {solver.n_constraints} constraints; "
-          f"first solve {first.iterations} Ipopt iterations; medians of {n} runs")
+          f"first solve {first.iterations} Ipopt iterations; medians of {n} interleaved rounds")
     print(f"{'method':52s} {'time [ms]':>10s} {'error [deg]':>12s} {'/ aerotraj NLP build+solve':>27s}")
-    for name, t, err in rows:
-        err_s = "" if err is None else f"{err:.1e}"
-        print(f"{name:52s} {t * 1e3:10.3f} {err_s:>12s} {t / t_total:27.2f}")
+    for name, key, err in rows:
+        err_s = "" if err is None else f"{errors[err]:.1e}"
+        print(f"{name:52s} {med[key] * 1e3:10.3f} {err_s:>12s} {med[key] / med['total']:27.2f}")
     print()
-    print(f"targets: NLP build + first solve {t_total * 1e3:.1f} ms ({t_with_model * 1e3:.1f} ms with the model; "
-          f"<= 25 ms) at error {e_first:.1e}° (<= {TARGET_DEG:g}°); warm re-solve {t_warm * 1e3:.2f} ms "
-          f"(<= 5 ms); scipy / aerotraj = {scipy_times['DOP853'] / t_total:.1f} (DOP853), "
-          f"{scipy_times['RK45'] / t_total:.1f} (RK45) (>= 10)"
-          + (f"; AeroSandbox / aerotraj = {t_asb / t_total:.1f} ({t_asb / t_with_model:.1f} with the model; "
-             f">= 2)" if have_asb else
+    total = med["total"]
+    print(f"targets: NLP build + first solve {total * 1e3:.1f} ms ({med['with_model'] * 1e3:.1f} ms with the "
+          f"model; <= 25 ms) at error {errors['first']:.1e}° (<= {TARGET_DEG:g}°); warm re-solve "
+          f"{med['warm'] * 1e3:.2f} ms (<= 5 ms); scipy / aerotraj = {med['DOP853'] / total:.1f} (DOP853), "
+          f"{med['RK45'] / total:.1f} (RK45) (>= 10)"
+          + (f"; AeroSandbox / aerotraj = {med['asb'] / total:.1f} ({med['asb'] / med['with_model']:.1f} with "
+             f"the model; >= 2)" if have_asb else
              "; AeroSandbox not installed (pip install aerosandbox to compare)"))
     return 0
 
