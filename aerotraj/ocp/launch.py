@@ -2,13 +2,18 @@
 
 The arrow of Example 7.3.4 (model 7.3.35) is written with downrange distance as the
 independent variable (7.3.37): the span is simply ``0 → R``, the target height is a
-final state condition and no free time is needed. Two optimal-control problems are
-built once each and re-solved for new data (range, height, launch speed, wind):
+final state condition and no free time is needed. The problems are built once each
+and re-solved for new data (range, height, launch speed, wind):
 
 * **target** — find the elevation θ0 with ``z_f(R) = −H``: a square NLP (one decision,
-  one final condition) whose two roots are the low and the high arc;
+  one final condition). Its two roots are the low and the high arc; the high arc comes
+  down steeply, where ``dx_f/dt → 0`` and the range domain resolves it poorly, so it is
+  solved in the time domain with a free final time ``T`` and ``x_f(T) = R``;
 * **maximum range** — maximise the span end ``R`` (a decision) subject to
-  ``z_f(R) = −H``; its optimum θ* separates the arcs and is the reachability check.
+  ``z_f(R) = −H``: the reachability check, and the best figure for a target beyond it;
+* **envelope** — maximise the height at ``R``: the flight touching the envelope of all
+  flights there parts the low arc from the high one (on level ground both also lie on
+  either side of the maximum-range angle; above it, both may lie above that angle).
 
 The launch state: the arrow leaves the bow at ``V0`` relative to the ground along its
 axis, with no rotation (7.3.36), so its air-relative body velocity is that minus the
