@@ -13,9 +13,11 @@ model, 7.3.37). Both are scalar event functions ``e(x, u, p, s)``:
 ``e`` and its rate ``ė = ∂e/∂x · f + ∂e/∂s`` are evaluated at both ends of every
 interval. An interval holds an event if ``e`` changes sign the right way, or if ``e``
 stays on its valid side at both ends while ``ė`` shows an extremum in between (the
-signal may touch the value and come back, as ``|cos θ|`` does at θ = 90°). A crossing
-and a return both inside one interval, with no extremum visible in the rates at its
-ends, can only be seen on a finer grid.
+signal may touch the value and come back, as ``|cos θ|`` does at θ = 90°). The sampling
+grid is the output grid refined to at least 64 even intervals, and to about one sample
+per two CVODES steps when the integrator needs many steps per interval
+(:mod:`aerotraj.simulate`); a crossing and a return inside one such interval, with no
+extremum visible in the rates at its ends, is not seen.
 
 **Location.** Inside the interval the event is located on the integrator itself, not
 on the samples: :func:`locate` runs a safeguarded Newton iteration on

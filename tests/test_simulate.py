@@ -113,6 +113,16 @@ def test_euler_model_stops_at_gimbal_lock_with_a_singularity_error():
         assert_close(part, spinning_body(part["t"], G), ["u", "w", "q", "x_f", "z_f", "theta"])
 
 
+def test_fast_dynamics_refine_the_event_detection():
+    """Fifty turns in one 100-s run with grid=2: the samples alone cannot show the gimbal lock,
+    the step count of CVODES makes the detection grid finer and the guard is found."""
+    model = euler_model(NoForces(), MASS)
+    x0 = dict(u=V0, v=0.0, w=0.0, p=0.0, q=OMEGA, r=0.0, x_f=0.0, y_f=0.0, z_f=0.0, phi=0.0, theta=0.0, psi=0.0)
+    with pytest.raises(GuardViolation, match="gimbal lock") as info:
+        simulate(model, x0, span=100.0, grid=2, max_steps=5000)
+    assert info.value.s_reached == pytest.approx((math.pi / 2 - 1e-9) / OMEGA, abs=1e-10)
+
+
 def test_energy_is_conserved_without_aerodynamic_force():
     """Kinetic (7.2.20 inertia, Phillips's sign of I_xz) plus potential energy of a tumbling body."""
     model = quaternion_model(NoForces(), MASS)

@@ -15,9 +15,14 @@ How a run works:
   through CasADi's zero-copy buffers;
 * one CVODES call integrates the whole grid; piecewise-constant controls enter as the
   integrator's control input, constant on each interval;
-* stop conditions (:class:`Stop`) and the model's guards are detected on the samples and
-  located on the integrator to its tolerance (:mod:`aerotraj.events`); with ``grid=n``
-  a stopped run is integrated again so that its ``n`` points span ``[s0, s_stop]``;
+* stop conditions (:class:`Stop`) and the model's guards are detected on the samples —
+  the output grid refined to at least 64 even intervals, and to about one sample per
+  two CVODES steps when the dynamics are fast — and located on the integrator to its
+  tolerance (:mod:`aerotraj.events`); with ``grid=n`` a stopped run is integrated again
+  so that its ``n`` points span ``[s0, s_stop]``;
+* when CVODES fails, the run is repeated interval by interval: an event before the
+  failure ends the run as usual, otherwise :class:`SimulationError` keeps the part
+  integrated (and a guard CVODES stalled at is reported as a :class:`GuardViolation`);
 * the outputs (airspeed, angle of attack, height, ...) are evaluated on all points in one
   call; the trajectory's ``at()`` integrates from the sample before, so values between
   samples are as accurate as the samples.

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Sequence
 
@@ -144,8 +145,10 @@ class _Samples:
     failure: _Failure | None = None
 
     def at_points(self) -> np.ndarray:
-        """Controls at the points: those of the interval starting there (the last: the last)."""
-        return np.concatenate([self.U, self.U[:, -1:]], axis=1) if self.U.shape[1] else self.U[:, :0]
+        """Controls at the points: those of the interval starting there (the last point: those of
+        the last interval, unless ``U`` already holds one column per point)."""
+        k = self.S.size
+        return self.U[:, :k] if self.U.shape[1] >= k else np.concatenate([self.U, self.U[:, -1:]], axis=1)
 
     def before(self, s: float) -> "_Samples":
         """The points strictly before ``s``."""
@@ -168,27 +171,40 @@ class _Hit:
     x: np.ndarray
 
 
-#: Events are detected on the output grid refined to at least this many even intervals.
+#: Events are detected on the output grid refined to at least this many even intervals ...
 DETECTION_INTERVALS = 64
-_PATTERNS: dict[int, tuple] = {}
+#: ... and to about one sample per two CVODES steps where a run takes more than this many
+#: steps per sampling interval (fast dynamics: a guard could be crossed and left between samples).
+STEPS_PER_SAMPLE = 8
+#: Upper limit of the refined detection grid.
+MAX_DETECTION_INTERVALS = 2**16
+_PATTERNS: dict[tuple, tuple] = {}
 
 
-def _merged(fixed: tuple) -> tuple[tuple, np.ndarray]:
-    """τ grid of the integrator: ``fixed`` points (outputs, breaks) in [0, 1], τ = 0 and 1, and the
-    even detection points not within 1e-12 of them; and the positions of ``fixed`` in it."""
+def _merged(fixed: tuple, intervals: int) -> tuple[tuple, np.ndarray]:
+    """τ grid of the integrator: ``fixed`` points (outputs, breaks) in [0, 1], τ = 0 and 1, and
+    ``intervals`` even detection intervals' points not within 1e-12 of them; and the
+    positions of ``fixed`` in it."""
     fixed_arr = np.asarray(fixed)
     core = np.unique(np.concatenate([[0.0], fixed_arr, [1.0]]))
-    even = np.linspace(0.0, 1.0, DETECTION_INTERVALS + 1)
-    near = np.abs(even[:, None] - core[None, :]).min(axis=1) <= 1e-12
+    even = np.linspace(0.0, 1.0, intervals + 1)
+    pos = np.clip(np.searchsorted(core, even), 1, core.size - 1)
+    near = np.minimum(np.abs(even - core[pos - 1]), np.abs(even - core[pos])) <= 1e-12
     taus = np.union1d(core, even[~near])
     return tuple(taus.tolist()), np.searchsorted(taus, fixed_arr)
 
 
-def _pattern(n: int) -> tuple[tuple, np.ndarray]:
+def _pattern(n: int, intervals: int) -> tuple[tuple, np.ndarray]:
     """:func:`_merged` for ``n`` even output points (cached: the integrators are cached on it)."""
-    if n not in _PATTERNS:
-        _PATTERNS[n] = _merged(tuple(np.linspace(0.0, 1.0, n).tolist()))
-    return _PATTERNS[n]
+    key = (n, intervals)
+    if key not in _PATTERNS:
+        _PATTERNS[key] = _merged(tuple(np.linspace(0.0, 1.0, n).tolist()), intervals)
+    return _PATTERNS[key]
+
+
+def _finer(steps: int) -> int:
+    """Detection intervals for a run of ``steps`` CVODES steps: a power of two near steps / 2."""
+    return int(min(MAX_DETECTION_INTERVALS, 2 ** math.ceil(math.log2(max(steps, 2) / 2))))
 
 
 # --------------------------------------------------------------------------- the run
@@ -202,21 +218,21 @@ class _Run:
         self.stats = {"integrator_calls": 0, "steps": 0, "rhs_evaluations": 0, "event_probes": 0}
 
     # -- integration -----------------------------------------------------------------
-    def integrate(self, x0, s0: float, s1: float, points, n) -> _Samples:
+    def integrate(self, x0, s0: float, s1: float, points, n, intervals: int = DETECTION_INTERVALS) -> _Samples:
         """Integrate from ``(s0, x0)`` to ``s1``, outputs at ``points`` (or ``n`` even ones).
 
-        The integrator also samples the run at :data:`DETECTION_INTERVALS` even intervals
-        (for event detection) and at the break points of piecewise-constant controls.
+        The integrator also samples the run at ``intervals`` even intervals (for event
+        detection) and at the break points of piecewise-constant controls.
         """
         length = s1 - s0
         breaks = self.law.breaks
         inner = breaks[(breaks > s0) & (breaks < s1)] if breaks is not None else np.zeros(0)
         if points is None and inner.size == 0:
-            taus, out = _pattern(n)
+            taus, out = _pattern(n, intervals)
             S = s0 + np.asarray(taus) * length
         else:
             fixed = np.concatenate([np.linspace(s0, s1, n) if points is None else points, inner])
-            taus, out = _merged(tuple(((fixed - s0) / length).tolist()))
+            taus, out = _merged(tuple(((fixed - s0) / length).tolist()), intervals)
             S = s0 + np.asarray(taus) * length
             S[np.searchsorted(taus, (fixed - s0) / length)] = fixed      # the given values, exactly
             out = out[:fixed.size - inner.size]
@@ -227,7 +243,9 @@ class _Run:
             X = F(x0, (), np.concatenate([self.p, [s0, s1 - s0]]), np.concatenate([U[:, :1], U], axis=1))
         except RuntimeError as err:
             return self._walk(cvodes_flag(err), x0, S, U, out)
-        self._count(F)
+        steps = self._count(F)
+        if self.post.events and steps > STEPS_PER_SAMPLE * (S.size - 1) and S.size - 1 < _finer(steps):
+            return self.integrate(x0, s0, s1, points, n, _finer(steps))     # fast dynamics: sample finer
         return _Samples(S, X, U, out)
 
     def _walk(self, flag: str, x0, S, U, out) -> _Samples:
@@ -237,25 +255,43 @@ class _Run:
         xs = [x0]
         for k in range(S.size - 1):
             try:
-                xs.append(self.system.advance(xs[-1], U[:, k], self.p, S[k], S[k + 1] - S[k], self.opts))
+                piece = self._piece(xs[-1], U[:, k], S[k], S[k + 1])
             except RuntimeError as err:
                 flag = cvodes_flag(err)
                 break
-            step = _Samples(S[k:k + 2], np.column_stack(xs[-2:]), U[:, k:k + 1], np.arange(2))
-            if self.post.events and self.first_event(step, self.evaluate(step)) is not None:
-                n = k + 2
-                return _Samples(S[:n], np.column_stack(xs), U[:, :n - 1], out[out < n])
+            if self.post.events and self.first_event(piece, self.evaluate(piece)) is not None:
+                n = k + 1                                   # the samples so far, then the piece
+                return _Samples(np.concatenate([S[:n], piece.S[1:]]), np.column_stack(xs[:n] + [piece.X[:, 1:]]),
+                                np.concatenate([U[:, :n], piece.U[:, 1:]], axis=1), out[out < n])
+            xs.append(piece.X[:, -1])
         else:                                               # the restarts got through after all
             return _Samples(S, np.column_stack(xs), U, out)
         n = len(xs)
         return _Samples(S[:n], np.column_stack(xs), U[:, :n - 1], out[out < n],
                         _Failure(flag, float(S[n - 1]), float(S[n]), U[:, n - 1]))
 
-    def _count(self, F: Buffered) -> None:
+    def _piece(self, x, u, a: float, b: float) -> _Samples:
+        """One interval of the walk, sampled finer if CVODES needed many steps on it."""
+        F = self.system.integrator((1.0,), self.opts)
+        xb = F(x, (), np.concatenate([self.p, [a, b - a]]), u).reshape(-1)
+        steps = self._count(F)
+        u = np.reshape(u, (-1, 1))
+        if not (self.post.events and steps > 2 * STEPS_PER_SAMPLE):
+            return _Samples(np.array([a, b]), np.column_stack([x, xb]), u, np.arange(2))
+        taus, _ = _pattern(2, _finer(steps))
+        X = self.system.integrator(taus, self.opts)(x, (), np.concatenate([self.p, [a, b - a]]), u)
+        S = a + np.asarray(taus) * (b - a)
+        S[-1] = b
+        return _Samples(S, X, np.repeat(u, S.size - 1, axis=1), np.arange(S.size))
+
+    def _count(self, F: Buffered) -> int:
+        """Add the statistics of the last call of ``F``; return its number of steps."""
         stats = F.stats()
+        steps = int(stats.get("nsteps", 0))
         self.stats["integrator_calls"] += 1
-        self.stats["steps"] += int(stats.get("nsteps", 0))
+        self.stats["steps"] += steps
         self.stats["rhs_evaluations"] += int(stats.get("nfevals", 0))
+        return steps
 
     def evaluate(self, samples: _Samples, columns=None) -> np.ndarray:
         """Controls, outputs, events and rates at the points (or the given columns)."""
@@ -311,6 +347,7 @@ class _Run:
         """Raise :class:`GuardViolation` for a guard located at ``hit``."""
         indep = self.model.independent
         head = samples.before(hit.s)
+        head = _Samples(head.S, head.X, head.U, np.arange(head.S.size))      # every sample, for inspection
         raise GuardViolation(f"model {self.model.name!r}: {hit.event.message} (reached at {indep.name} = "
                              f"{hit.s:.10g} {indep.unit})",
                              self.trajectory(head, None, None, partial=True) if head.out.size else None,
