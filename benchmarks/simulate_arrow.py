@@ -97,6 +97,13 @@ def median_times(fns, rounds, block=None):
     return {k: float(np.median(v)) for k, v in times.items()}
 
 
+def x0_range_states(case):
+    """The launch state of 7.3.36 for the range-domain model (t in the place of x_f)."""
+    state = case.initial_state()
+    state.pop("x_f")
+    return {**state, "t": 0.0}
+
+
 def single_flight(repeat):
     case = ARROW_7_3_4
     V0, th0 = case.V0, case.theta0
@@ -115,21 +122,26 @@ def single_flight(repeat):
     def final(traj):
         return [traj.final[n] for n in STATES]
 
+    flow = flow_function(ranged)
+    x0_vec = ranged.state_vector(x0_range_states(case))
+    p_vec = ranged.parameter_vector()
     fns = {"aerotraj, range domain (7.3.37)": in_range(1e-10),
            "aerotraj, time + Stop(x_f = 300)": in_time(1e-10),
-           "aerotraj, range domain, rtol 1e-12": in_range(1e-12)}
+           "aerotraj, range domain, rtol 1e-12": in_range(1e-12),
+           "aerotraj flow_function, final state only": lambda: flow(x0_vec, [], p_vec, 0.0, RANGE)}
     for method in ("DOP853", "LSODA"):
         fns[f"scipy {method}, event"] = lambda m=method: scipy_flight(V0, th0, m, 1e-10)
     times = median_times(fns, repeat, block={k: 10 for k in fns if k.startswith("aerotraj")})
-    rows = [(label, times[label], error(fn() if label.startswith("scipy") else final(fn()), ref))
+    rows = [(label, times[label], error(fn() if label.startswith("scipy") else
+                                        np.asarray(fn()).ravel() if "flow_function" in label else final(fn()), ref))
             for label, fn in fns.items()]
     scipy_rows = [r for r in rows if r[0].startswith("scipy")]
     best = min(scipy_rows, key=lambda r: r[1])
     print(f"(a) one Example 7.3.4 flight to 100 yd, rtol = atol = 1e-10 unless stated "
           f"(medians of {repeat} interleaved rounds: 10 aerotraj runs, 1 scipy run each)")
-    print(f"    {'method':38s} {'time [ms]':>10s} {'error':>10s} {'speed-up vs ' + best[0]:>28s}")
+    print(f"    {'method':42s} {'time [ms]':>10s} {'error':>10s} {'speed-up vs ' + best[0]:>28s}")
     for label, t, err in rows:
-        print(f"    {label:38s} {t * 1e3:10.3f} {err:10.1e} {best[1] / t:27.1f}x")
+        print(f"    {label:42s} {t * 1e3:10.3f} {err:10.1e} {best[1] / t:27.1f}x")
     return rows, best
 
 
@@ -226,6 +238,8 @@ def main(argv=None):
     print(f"    single, same tolerance : {best[1] / same_tol[1]:.1f}x  (error {same_tol[2]:.1e} vs {best[2]:.1e})")
     print(f"    single, equal accuracy : {best[1] / matched[1]:.1f}x  (aerotraj rtol 1e-12: error {matched[2]:.1e} "
           f"vs {best[2]:.1e})")
+    print(f"    single, compiled flow  : {best[1] / rows[3][1]:.1f}x  (flow_function, no trajectory or checks: "
+          f"error {rows[3][2]:.1e})")
     print(f"    batch, same tolerance  : {best_t / t_lock:.1f}x  (lockstep error {err_lock:.1e} vs "
           f"{results[best_name][1]:.1e} for scipy {best_name})")
     print(f"    batch, equal accuracy  : {best_t / t_tight:.1f}x  (lockstep rtol 1e-12: error {err_tight:.1e})")
