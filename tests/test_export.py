@@ -161,7 +161,7 @@ def test_export_writes_the_requested_formats(lin, tmp_path):
 
 
 def test_python_control_state_space(lin):
-    control = pytest.importorskip("control", reason="python-control is the optional extra aerotraj[control]")
+    import control      # in the test extra, so this check always runs in CI
     sys_ = lin.to_state_space()
     assert isinstance(sys_, control.StateSpace)
     np.testing.assert_array_equal(sys_.A, lin.A)

@@ -255,7 +255,7 @@ def test_read_csv_reports_bad_row(tmp_path):
 # ---------------------------------------------------------------- plot
 @pytest.fixture
 def plt():
-    pyplot = pytest.importorskip("matplotlib.pyplot")
+    import matplotlib.pyplot as pyplot      # a core dependency
     yield pyplot
     pyplot.close("all")
 
