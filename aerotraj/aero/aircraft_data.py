@@ -84,6 +84,13 @@ _POSITIVE = ("g", "S", "b", "cbar", "W", "V", "rho", "Ixx", "Iyy", "Izz")
 class AircraftDataError(ValueError):
     """An aircraft data file (or dict) is malformed or unphysical.
 
+    Parameters
+    ----------
+    origin, field : str
+        As the attributes below.
+    problem : str
+        What is wrong and how to fix it (the message after ``origin: field:``).
+
     Attributes
     ----------
     origin : str
