@@ -24,7 +24,10 @@ COMMANDS = {
 
 def build_parser(commands=None) -> argparse.ArgumentParser:
     """The argument parser with every subcommand (importing each app module)."""
-    parser = argparse.ArgumentParser(prog="aerotraj", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(
+        prog="aerotraj",
+        description="Flight-mechanics problems of Phillips, Mechanics of Flight, Ch. 7: simulation, "
+                    "trajectory optimisation, trim and linearization.")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for name in commands or COMMANDS:
         module, help_ = COMMANDS[name]
