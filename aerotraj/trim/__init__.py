@@ -1,0 +1,155 @@
+"""Trim: steady flight of a rigid-body model within its limits, sweeps and sensitivities.
+
+A trim is a state and control set at which the body-axis accelerations vanish,
+``u̇ = v̇ = ẇ = ṗ = q̇ = ṙ = 0`` (7.2.20), with the Euler rates of the condition
+(``φ̇ = θ̇ = 0``, ``ψ̇ = Ω``) and so the body rates of 7.3.17. :func:`trim` solves the nine
+trim equations for the attitude and the four controls by Newton's method, within the
+limits; :func:`trim_sweep` trims a sequence of conditions, each warm-started from its
+neighbour. Sensitivities follow from the implicit function theorem,
+``dz/dc = −G_z⁻¹ G_c`` (:meth:`TrimPoint.sensitivity`).
+
+The package, one job a module (each imports only those listed before it):
+
+* :mod:`~aerotraj.trim.conditions` — :class:`Level`, :class:`Climb`, :class:`Turn`,
+  :class:`Sideslip` and the ninth equation each sets (the table of conditions);
+* :mod:`~aerotraj.trim.problem` — the trim equations ``G(z, c, p) = 0`` of one model and
+  kind of condition (7.1.13–7.1.15, 7.2.20, 7.3.14, 7.3.17), their scaling, the cached
+  Newton solver, the limits' box on the unknowns, the Ipopt problem of the nearest
+  feasible condition and the sensitivities;
+* :mod:`~aerotraj.trim.point` — the results, :class:`TrimPoint` and :class:`TrimSweep`;
+* :mod:`~aerotraj.trim.messages` — the words: condition, limiting constraint, best
+  achievable figure;
+* :mod:`~aerotraj.trim.guess` — Newton's starting point (point-mass turn, or the caller's);
+* :mod:`~aerotraj.trim.nearest` — when a limit is in the way: the nearest condition that
+  can be trimmed within the limits (Ipopt), and the result naming the limiting
+  constraint and that best achievable figure;
+* this module — :func:`trim` and :func:`trim_sweep`.
+
+If the Newton solution breaks a limit (angle of attack, control deflections, thrust
+≥ 0 and ≤ T_max; :class:`~aerotraj.aero.aircraft_data.Limits`), the result says which
+and gives the best achievable figure, with ``success`` False and ``status``
+``"limited"``.
+"""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+import numpy as np
+
+from ..aero.aircraft_data import Limits
+from ..model import Model, SingularityError
+# Besides the public names, CONDITION_ENTRIES, ATTITUDE_UNKNOWNS, NEWTON_TOL, RESIDUAL_TOL,
+# _problem and _default_guess stay importable from aerotraj.trim (benchmarks/trim_linearize.py).
+from .conditions import CONDITION_ENTRIES, _CONDITIONS, Climb, Level, Sideslip, TrimError, Turn  # noqa: F401
+from .guess import _default_guess, _initial  # noqa: F401
+from .messages import _describe
+from .nearest import _limited
+from .point import TrimPoint, TrimSweep, _point
+from .problem import ATTITUDE_UNKNOWNS, NEWTON_TOL, RESIDUAL_TOL, _problem, _solved  # noqa: F401
+
+__all__ = ["Level", "Climb", "Turn", "Sideslip", "TrimPoint", "TrimSweep", "trim", "trim_sweep",
+           "TrimError"]
+
+
+def _limits_of(model: Model, limits: Limits | None) -> Limits:
+    if limits is not None:
+        if not isinstance(limits, Limits):
+            raise TrimError(f"limits must be an aerotraj.aero.aircraft_data.Limits, got {type(limits).__name__}")
+        return limits
+    data = getattr(model, "data", None)
+    return data.limits if data is not None else Limits()
+
+
+def trim(model: Model, condition, *, guess=None, limits: Limits | None = None, p=None) -> TrimPoint:
+    """Trim ``model`` in a steady flight condition, within limits.
+
+    Parameters
+    ----------
+    model : Model
+        A 12-state Euler or 13-state quaternion rigid-body model with four controls
+        (elevator, aileron, rudder, thrust), such as
+        :func:`~aerotraj.models.aircraft.aircraft_model`.
+    condition : Level, Climb, Turn or Sideslip
+        The steady flight (model units; angles in radians).
+    guess : TrimPoint or mapping, optional
+        Starting point: a neighbouring trim (warm start), or some of the unknowns by
+        name (``alpha``, ``beta``, ``phi``, ``theta``, ``psi_dot`` and the controls).
+    limits : Limits, optional
+        Bounds on α, the control deflections and thrust; default the model's data
+        file limits (``model.data.limits``) or the documented defaults.
+    p : mapping or sequence, optional
+        Parameter overrides (``{"W": 2500.0}``); the rest take their defaults.
+
+    Returns
+    -------
+    TrimPoint
+        ``success`` True with residuals below 1e-9 (scaled); otherwise ``status``
+        and ``message`` say which limit is in the way and the best achievable figure.
+
+    Raises
+    ------
+    TrimError
+        The model cannot be trimmed this way, or the condition or guess is malformed.
+    SingularityError
+        The condition lies where the model is invalid (e.g. outside the atmosphere).
+
+    Examples
+    --------
+    >>> import math
+    >>> from aerotraj.models.aircraft import aircraft_model
+    >>> point = trim(aircraft_model("navion"), Level(V=176.0, h=0.0))
+    >>> round(math.degrees(point["alpha"]), 4), round(point["T"], 1)
+    (-0.057, 336.6)
+    """
+    if not isinstance(condition, _CONDITIONS):
+        raise TrimError(f"condition must be Level, Climb, Turn or Sideslip, got {type(condition).__name__}")
+    problem = _problem(model, condition.kind)
+    limits = _limits_of(model, limits)
+    pv = problem.default_p if p is None and problem.default_p is not None else model.parameter_vector(p)
+    cp = np.r_[condition.vector(), pv]
+    z0 = _initial(problem, condition, pv, guess)
+    z = np.asarray(problem.newton(z0, cp)).ravel()
+    stats = {"solver": "casadi rootfinder 'newton'", "iterations": problem.newton.stats()["iter_count"]}
+    post = problem.evaluate(z, cp)
+    converged = _solved(post[3])
+    _check_guards(problem, post[4] if converged else problem.evaluate(z0, cp)[4], condition)
+    broken = problem.violations(z, limits) if converged else []
+    if converged and not broken:
+        return _point(problem, condition, z, cp, limits, True, "converged",
+                      f"trimmed: {_describe(model, condition)}", stats, post=post)
+    return _limited(problem, condition, z if converged else z0, cp, limits, broken, stats,
+                    newton_converged=converged)
+
+
+def _check_guards(problem, values, condition):
+    for guard, value in zip(problem.model.guards, values):
+        if not value > 0:
+            raise SingularityError(f"cannot trim {_describe(problem.model, condition)}: {guard.message}")
+
+
+def trim_sweep(model: Model, conditions: Sequence, *, guess=None, limits: Limits | None = None,
+               p=None) -> TrimSweep:
+    """Trim a sequence of conditions, each started from its neighbour's trim.
+
+    Parameters
+    ----------
+    model : Model
+        As for :func:`trim`.
+    conditions : sequence of conditions
+        E.g. ``[Level(V, 0.0) for V in speeds]``; ordered so that neighbours are close.
+    guess, limits, p
+        As for :func:`trim`; ``guess`` starts the first point only.
+
+    Returns
+    -------
+    TrimSweep
+        The points in order; a point that fails (limits) does not start the next one.
+    """
+    points, start = [], guess
+    for condition in conditions:
+        point = trim(model, condition, guess=start, limits=limits, p=p)
+        points.append(point)
+        if point.success:
+            start = point
+    return TrimSweep(tuple(points))

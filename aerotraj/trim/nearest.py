@@ -1,0 +1,83 @@
+"""No trim within the limits: the nearest condition that can be trimmed, and the verdict.
+
+When Newton's solution breaks a limit, or Newton does not converge, one entry c_k of the
+condition is moved (:func:`_varied_entry`: the speed, or the flight-path angle when the
+thrust limits a climb, the sideslip when a lateral control limits a sideslip, the turn
+specification in a turn) and Ipopt solves::
+
+    minimise ((c_k − c_k,requested) / scale)²   subject to   G(z, c, p) = 0,   lo ≤ z ≤ hi
+
+with G the trim equations and (lo, hi) the limits' box on the unknowns
+(:mod:`aerotraj.trim.problem`). Newton then polishes Ipopt's point. The result is a
+:class:`~aerotraj.trim.point.TrimPoint` with ``status`` ``"limited"`` (the active limits
+and the best achievable condition), ``"converged"`` (the request was feasible after all)
+or ``"failed"``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .conditions import CONDITION_ENTRIES, Climb, Sideslip, Turn
+from .messages import _best_text, _describe, _limit_text
+from .point import TrimPoint, _point
+from .problem import _NEAR_90, _solved
+
+__all__: list[str] = []          # package-internal: the feasibility search of aerotraj.trim.trim
+
+
+def _varied_entry(condition, limiting: str | None) -> str:
+    """Which condition entry to move to find the nearest trim within the limits."""
+    if isinstance(condition, Turn):
+        return condition.kind
+    if isinstance(condition, Sideslip) and limiting in ("da_max", "dr_max", "beta_min", "beta_max",
+                                                        "phi_min", "phi_max"):
+        return "beta"
+    if isinstance(condition, Climb) and limiting in ("T_min", "T_max"):
+        return "gamma"
+    return "V"
+
+
+def _limited(problem, condition, z0, cp, limits, broken, stats, newton_converged) -> TrimPoint:
+    """No trim within the limits (or Newton failed): find the nearest feasible condition."""
+    model = problem.model
+    entry = _varied_entry(condition, broken[0][1] if broken else None)
+    k = CONDITION_ENTRIES.index(entry)
+    lo, hi = problem.bounds(limits)
+    c_req = cp[:len(CONDITION_ENTRIES)]
+    c_lo, c_hi = {"V": (1e-3 * c_req[0], np.inf), "gamma": (-_NEAR_90, _NEAR_90), "beta": (-_NEAR_90, _NEAR_90),
+                  "bank": (-_NEAR_90, _NEAR_90), "load_factor": (1.0, np.inf)}.get(entry, (-np.inf, np.inf))
+    solver = problem.nearest(k)
+    sol = solver(x0=np.r_[np.clip(z0, lo, hi), c_req[k]], p=cp, lbx=np.r_[lo, c_lo], ubx=np.r_[hi, c_hi],
+                 lbg=0.0, ubg=0.0)
+    ipopt = solver.stats()
+    stats = {**stats, "feasibility_search": "ipopt", "ipopt_status": ipopt["return_status"],
+             "ipopt_iterations": ipopt["iter_count"]}
+    w = np.asarray(sol["x"]).ravel()
+    z, ck = w[:-1], float(w[-1])
+    what = _describe(model, condition)
+    if not ipopt["success"]:
+        reason = (f"Newton's method (casadi rootfinder) converged to a trim that breaks "
+                  f"{_limit_text(model, broken[0][1], limits)}" if broken else
+                  f"Newton's method (casadi rootfinder) did not converge in {stats['iterations']} iterations")
+        return _point(problem, condition, z, cp, limits, False, "failed",
+                      f"no trim found for {what}: {reason}, and the search for the nearest trim within "
+                      f"the limits (Ipopt) failed with '{ipopt['return_status']}'; try a guess= close to "
+                      f"the expected trim, a condition nearer the reference flight, or wider limits=",
+                      stats, limiting=tuple(n for _, n in broken))
+    cp_best = np.r_[c_req[:k], ck, c_req[k + 1:], cp[len(CONDITION_ENTRIES):]]
+    z_best = np.asarray(problem.newton(z, cp_best)).ravel()           # polish Ipopt's point
+    if not _solved(problem.evaluate(z_best, cp_best)[3]):
+        z_best = z
+    active = problem.active(z_best, limits)
+    same = abs(ck - c_req[k]) <= 1e-9 * max(1.0, abs(c_req[k]))
+    if same and not problem.violations(z_best, limits):
+        return _point(problem, condition, z_best, cp_best, limits, True, "converged",
+                      f"trimmed: {what} (found by the feasibility search; Newton from the guess "
+                      f"{'left the limits' if newton_converged else 'did not converge'})", stats)
+    best = condition.replace(**{entry: ck})
+    limiting = active or tuple(n for _, n in broken)
+    reasons = " and ".join(_limit_text(model, n, limits) for n in limiting) or "a limit"
+    message = f"no {what} within the limits: {reasons}; {_best_text(model, entry, ck, c_req[k])}"
+    return _point(problem, condition, z_best, cp_best, limits, False, "limited", message, stats,
+                  limiting=limiting, achievable=best)
