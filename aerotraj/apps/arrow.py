@@ -93,18 +93,23 @@ def result_record(traj: Trajectory, V0: float, theta0: float, range_yd: float) -
     }
 
 
-def plot_panels(traj: Trajectory, path, title: str) -> None:
+def plot_panels(traj: Trajectory, path, title: str, *, target: tuple[float, float] | None = None) -> None:
     """The four panels of Example 7.3.4 against downrange in yards, saved to ``path``.
+
+    Height, airspeed, elevation angle and angle of attack, each with its value at the
+    end of the flight; used by ``aerotraj arrow``, ``bow-elevation`` and ``max-range``.
 
     Parameters
     ----------
     traj : Trajectory
         A flight with signals ``h``, ``V``, ``theta``, ``alpha`` and ``x_f`` (as the
-        independent variable or a signal).
+        independent variable or a signal), in ft, ft/s and rad.
     path : str or path-like
         PNG file to write.
     title : str
         Figure title.
+    target : (float, float), optional
+        Downrange distance and height of a target [ft], marked on the height panel.
     """
     import matplotlib.pyplot as plt
 
@@ -117,12 +122,19 @@ def plot_panels(traj: Trajectory, path, title: str) -> None:
     for ax, name in zip(axes.ravel(), panels):
         y_end = convert(traj.final[name], traj.units[name], DISPLAY_UNITS[name])
         ax.plot([x_end], [y_end], "o", color="C3", markersize=5, zorder=3)
-        ax.annotate(f"{y_end:{_END_FORMAT[name]}} {DISPLAY_UNITS[name]}", (x_end, y_end), textcoords="offset points",
+        text = f"{y_end:{_END_FORMAT[name]}}"
+        text = text.lstrip("-") if float(text) == 0.0 else text          # no "-0.0" for a tiny negative
+        ax.annotate(f"{text} {DISPLAY_UNITS[name]}", (x_end, y_end), textcoords="offset points",
                     xytext=(-10, 0), ha="right", va="center", fontsize=9, color="C3",
                     bbox={"boxstyle": "round,pad=0.2", "facecolor": "white", "edgecolor": "none", "alpha": 0.9})
         ax.set_xlim(0.0, x_end)
         if name in ("h", "alpha"):
             ax.axhline(0.0, color="0.45", linewidth=0.8, zorder=1)
+    if target is not None:
+        ax = axes.ravel()[panels.index("h")]
+        ax.plot([convert(target[0], "ft", "yd")], [convert(target[1], "ft", DISPLAY_UNITS["h"])], "x",
+                color="k", markersize=9, markeredgewidth=1.8, zorder=4, clip_on=False, label="target")
+        ax.legend(loc="upper right")
     for ax in axes[0]:
         ax.set_xlabel("")
     fig.suptitle(title, fontsize=12)

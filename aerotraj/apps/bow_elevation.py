@@ -8,11 +8,13 @@ The arrow (V0 = 210 ft/s, K0…K4 of Example 7.3.4) leaves the bow along its axi
 positive. Both a low and a high arc reach a target inside the maximum range; the
 maximum-range problem is solved first and separates them. The answer is re-simulated
 with CVODES and the miss at the target range is printed. With ``--out`` the app writes
-``result.json`` and ``bow_elevation.png`` (height against downrange, and the four panels
-of Example 7.3.4: height, airspeed, elevation and angle of attack). A target beyond the
-maximum range ends with ``success: false`` and the maximum range and its angle.
+``result.json`` and ``bow_elevation.png`` (the four panels of Example 7.3.4 against
+downrange, :func:`aerotraj.apps.arrow.plot_panels`: height, airspeed, elevation and
+angle of attack, with the target marked). A target beyond the maximum range ends with
+``success: false`` and the maximum range and its angle.
 
-:func:`add_launch_arguments` and :func:`launch_data` are shared with ``max-range``.
+:func:`add_launch_arguments`, :func:`launch_data`, :func:`result_json`,
+:func:`plot_flight` and :func:`finish` are shared with ``max-range``.
 """
 
 from __future__ import annotations
@@ -24,8 +26,10 @@ from ..ocp.launch import LaunchResult, ProjectileLaunch
 from ..units import convert
 from ._common import (add_out_argument, finite_float, format_table, make_main, output_directory,
                       positive_float, reports_errors, write_result)
+from .arrow import plot_panels
 
-__all__ = ["add_arguments", "run", "main", "add_launch_arguments", "launch_data", "plot_flight"]
+__all__ = ["add_arguments", "run", "main", "add_launch_arguments", "launch_data", "result_json", "plot_flight",
+           "finish"]
 
 PROG = "aerotraj bow-elevation"
 
@@ -59,8 +63,12 @@ def _number(value: float):
     return float(value) if math.isfinite(value) else None
 
 
-def result_json(result: LaunchResult, miss_ft: float) -> dict:
-    """The ``result.json`` record (degrees, seconds, ft/s, inches; ``null`` where no answer)."""
+def result_json(result: LaunchResult) -> dict:
+    """The ``result.json`` record (degrees, seconds, ft/s, inches; ``null`` where no answer).
+
+    The miss is that of the answer re-simulated with CVODES (:meth:`LaunchResult.miss`).
+    """
+    miss_ft = result.miss() if result.success else math.nan
     record = {
         "success": bool(result.success),
         "message": result.message,
@@ -80,22 +88,21 @@ def result_json(result: LaunchResult, miss_ft: float) -> dict:
 
 
 def plot_flight(result: LaunchResult, path, title: str) -> None:
-    """Height against downrange, then height, airspeed, elevation and α (Example 7.3.4 panels)."""
-    import matplotlib.pyplot as plt
+    """The Example 7.3.4 panels of the answer (:func:`~aerotraj.apps.arrow.plot_panels`), target marked."""
+    plot_panels(result.solution.resample(301), path, title, target=(result.range, result.height))
 
-    traj = result.solution.resample(301)
-    units = {"x_f": "yd", "h": "in", "theta": "deg", "alpha": "deg", "V": "ft/s"}
-    fig, axes = plt.subplots(5, 1, figsize=(7.0, 11.0), layout="constrained",
-                             gridspec_kw={"height_ratios": [1.6, 1, 1, 1, 1]})
-    traj.plot(["h"], against="x_f", units={"x_f": "yd", "h": "ft"}, axes=axes[0], labels={"h": "height"},
-              color="C0")
-    axes[0].set_title(title)
-    axes[0].plot([convert(result.range, "ft", "yd")], [result.height], "rx", label="target")
-    axes[0].legend()
-    traj.plot(["h", "V", "theta", "alpha"], against="x_f", units=units, axes=axes[1:], color="C0",
-              labels={"h": "height", "V": "airspeed", "theta": "elevation angle", "alpha": "angle of attack"})
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+
+def finish(prog: str, result: LaunchResult, record: dict, out, plot_name: str, title: str | None) -> int:
+    """The end of a launch app, after its table: the solver's message, or why there is no
+    answer; with ``out`` (``--out``), ``result.json`` and, if solved, the plot ``plot_name``
+    titled ``title``. Returns the exit status, 0 if ``result.success`` and 1 if not."""
+    print(result.message if result.success else f"{prog}: no answer: {result.message}")
+    if out is not None:
+        directory = output_directory(out)
+        write_result(directory, record)
+        if result.success:
+            plot_flight(result, directory / plot_name, title)
+    return 0 if result.success else 1
 
 
 @reports_errors(PROG)
@@ -104,8 +111,8 @@ def run(args: argparse.Namespace) -> int:
     launch = ProjectileLaunch()
     R = convert(args.range, "yd", "ft")
     result = launch.elevation(R, arc=args.arc, **launch_data(args))
-    miss = result.miss() if result.success else math.nan
-    record = result_json(result, miss)
+    record = result_json(result)
+    title = None
     if result.success:
         print(f"bow elevation for a target {args.range:g} yd downrange, {args.target_height:g} in above the "
               f"launch point ({args.arc} arc):")
@@ -117,17 +124,9 @@ def run(args: argparse.Namespace) -> int:
             ["angle of attack at the target [deg]", f"{record['alpha_deg']:.5f}"],
             ["re-simulated miss (CVODES) [in]", f"{record['miss_in']:.3e}"],
         ]))
-        print(result.message)
-    else:
-        print(f"{PROG}: no answer: {result.message}")
-    if args.out is not None:
-        out = output_directory(args.out)
-        write_result(out, record)
-        if result.success:
-            plot_flight(result, out / "bow_elevation.png",
-                        f"arrow at {args.speed or launch.case.V0:g} ft/s, θ0 = {record['elevation_deg']:.4f}° "
-                        f"({args.arc} arc)")
-    return 0 if result.success else 1
+        title = (f"arrow at {args.speed or launch.case.V0:g} ft/s, θ0 = {record['elevation_deg']:.4f}° "
+                 f"({args.arc} arc)")
+    return finish(PROG, result, record, args.out, "bow_elevation.png", title)
 
 
 main = make_main(add_arguments, run, prog="bow_elevation.py", description=__doc__.splitlines()[0])

@@ -16,8 +16,8 @@ import math
 
 from ..ocp.launch import ProjectileLaunch
 from ..units import convert
-from ._common import add_out_argument, format_table, make_main, output_directory, reports_errors, write_result
-from .bow_elevation import add_launch_arguments, launch_data, plot_flight, result_json
+from ._common import add_out_argument, format_table, make_main, reports_errors
+from .bow_elevation import add_launch_arguments, finish, launch_data, result_json
 
 __all__ = ["add_arguments", "run", "main"]
 
@@ -35,11 +35,11 @@ def run(args: argparse.Namespace) -> int:
     """Solve, verify, print, and write the result files; exit status 1 if no answer."""
     launch = ProjectileLaunch()
     result = launch.max_range(**launch_data(args))
-    miss = result.miss() if result.success else math.nan
     record = {"success": bool(result.success), "message": result.message,
               "elevation_deg": math.degrees(result.elevation) if result.success else None,
               "range_ft": result.range if result.success else None}
-    record.update({k: v for k, v in result_json(result, miss).items() if k not in record})
+    record.update({k: v for k, v in result_json(result).items() if k not in record})
+    title = None
     if result.success:
         print(f"maximum range to a height of {args.target_height:g} in:")
         print(format_table(["quantity", "value"], [
@@ -49,17 +49,8 @@ def run(args: argparse.Namespace) -> int:
             ["time of flight [s]", f"{result.time_of_flight:.5f}"],
             ["re-simulated miss (CVODES) [in]", f"{record['miss_in']:.3e}"],
         ]))
-        print(result.message)
-    else:
-        print(f"{PROG}: no answer: {result.message}")
-    if args.out is not None:
-        out = output_directory(args.out)
-        write_result(out, record)
-        if result.success:
-            plot_flight(result, out / "max_range.png",
-                        f"maximum range {convert(result.range, 'ft', 'yd'):.2f} yd at θ0 = "
-                        f"{record['elevation_deg']:.4f}°")
-    return 0 if result.success else 1
+        title = f"maximum range {convert(result.range, 'ft', 'yd'):.2f} yd at θ0 = {record['elevation_deg']:.4f}°"
+    return finish(PROG, result, record, args.out, "max_range.png", title)
 
 
 main = make_main(add_arguments, run, prog="max_range.py", description=__doc__.splitlines()[0])
