@@ -3,11 +3,21 @@
 For a problem without controls whose initial conditions fix every state (as
 expressions of the decisions and data) and whose final conditions are as many
 equalities as there are decision parameters, the decisions are the root of
-``r(θ) = final conditions(x(s_f; θ))``. :class:`ShootingSolver` integrates the model
-with CVODES over the (time-scaled) span and solves ``r(θ) = 0`` with CasADi's Newton
-root finder, the Jacobian coming from CVODES forward sensitivities. It shares only the
-problem statement and the model with the collocation solver, so agreement of the two
-is a check of the transcription.
+``r(θ) = final conditions(x(s_f; θ))``. :class:`ShootingSolver` builds one CVODES
+integrator, once, over the span scaled to ``τ ∈ [0, 1]`` (``dx/dτ = L f``, ``L = s_f − s_0``
+an expression of the decisions and data: a fixed range ``0 → R`` in the range domain, a
+free final time in the time domain; no events), and integrates with the state the
+forward sensitivities ``S = ∂x/∂θ`` (``dS/dτ = L (f_x S + f_p ∂p/∂θ) + f ∂L/∂θ``, with
+``f_x``, ``f_p`` by CasADi AD of the model and ``S(0) = ∂x_0/∂θ``): one flight gives the
+residual and its exact Jacobian. Newton's method with a backtracking line search runs
+in a small Python loop, each trial point one such flight (an accepted trial point
+already carries the Jacobian of the next step). It shares only the problem statement
+and the model with the collocation solver, so agreement of the two is a check of the
+transcription.
+
+The sensitivities are integrated as ordinary states rather than through CasADi's
+derivative of the integrator (``integrator.factory(..., "fwd:x0")``), which gives the
+same numbers at about four times the cost for this model (``benchmarks/bow_elevation.py``).
 """
 
 from __future__ import annotations
@@ -42,6 +52,10 @@ class ShootingResult:
         Final-condition residuals at the root, by condition name.
     solve_time : float
         Wall time of the root finding [s].
+    iterations : int
+        Newton steps taken.
+    flights : int
+        CVODES integrations (each with its sensitivities).
     """
 
     success: bool
@@ -50,6 +64,8 @@ class ShootingResult:
     final_state: dict
     residuals: dict
     solve_time: float
+    iterations: int = 0
+    flights: int = 0
 
 
 class ShootingSolver:
@@ -66,10 +82,12 @@ class ShootingSolver:
         Newton tolerance on the residuals (in their units, e.g. ft).
     method : {"adams", "bdf"}
         CVODES linear multistep method.
+    max_iter : int
+        Newton iterations before giving up.
     """
 
     def __init__(self, problem: OptimalControlProblem, *, rtol: float = 1e-12, atol: float = 1e-12,
-                 tol: float = 1e-8, method: str = "adams"):
+                 tol: float = 1e-8, method: str = "adams", max_iter: int = 50):
         problem.validate()
         m = problem.model
         if m.nu:
@@ -91,24 +109,37 @@ class ShootingSolver:
         self.problem = problem
         self.decision_names = tuple(problem.decisions)
         self.data_names = tuple(problem.data_vars)
+        self.tol, self.max_iter = float(tol), int(max_iter)
+        nx, nd = m.nx, len(self.decision_names)
         P = ca.vertcat(*[d.symbol for d in problem.decisions.values()])
         D = ca.vertcat(*[v[1] for v in problem.data_vars.values()]) if self.data_names else ca.SX(0, 1)
-        theta = ca.vertcat(P, D)
-        length = ca.SX.sym("L")
-        dae = {"x": m.x, "p": ca.vertcat(m.p, length), "ode": length * m.f(m.x, ca.SX(0, 1), m.p)}
+        x0, L = ca.vertcat(*x0), problem.end - problem.start
+        static = ca.Function("static", [P, D], [x0, ca.jacobian(x0, P), m.p, ca.jacobian(m.p, P), L,
+                                                 ca.jacobian(L, P), problem.end, ca.jacobian(problem.end, P)])
+        # the flight over τ ∈ [0, 1] with its sensitivities S = ∂x/∂θ as further states
+        S, p_P = ca.SX.sym("S", nx, nd), ca.SX.sym("p_P", m.p.numel(), nd)
+        length, L_P = ca.SX.sym("L"), ca.SX.sym("L_P", 1, nd)
+        f = m.f(m.x, ca.SX(0, 1), m.p)
+        dS = length * (ca.mtimes(ca.jacobian(f, m.x), S) + ca.mtimes(ca.jacobian(f, m.p), p_P)) + ca.mtimes(f, L_P)
+        dae = {"x": ca.vertcat(m.x, ca.vec(S)), "p": ca.vertcat(m.p, length, ca.vec(p_P), ca.vec(L_P)),
+               "ode": ca.vertcat(length * f, ca.vec(dS))}
         opts = {"abstol": atol, "reltol": rtol, "linear_multistep_method": method, "max_num_steps": 100000}
         F = ca.integrator("shoot", "cvodes", dae, 0.0, 1.0, opts)
-        Pm, Dm = ca.MX.sym("P", P.numel()), ca.MX.sym("D", D.numel())
-        thm = ca.vertcat(Pm, Dm)
-        static = ca.Function("static", [theta], [ca.vertcat(*x0), m.p, problem.start, problem.end])
-        x0_m, p_m, s0, sf = static(thm)
-        xf = F(x0=x0_m, p=ca.vertcat(p_m, sf - s0))["xf"]
-        final = ca.Function("final", [m.x, m.s, theta], [ca.vertcat(*[c.expr - c.offset - c.lower for c in finals])])
-        residual = ca.Function("residual", [Pm, Dm], [final(xf, sf, thm)])
-        self._final_state = ca.Function("xf", [Pm, Dm], [xf])
-        self._residual = residual
-        self._rootfinder = ca.rootfinder("shooting", "newton", residual,
-                                         {"abstol": tol, "max_iter": 50, "error_on_fail": False})
+        # residual of the final conditions and its Jacobian d r/dθ = r_x S(1) + r_s ∂s_f/∂θ + ∂r/∂θ
+        r = ca.vertcat(*[c.expr - c.offset - c.lower for c in finals])
+        final = ca.Function("final", [m.x, m.s, P, D], [r, ca.jacobian(r, m.x), ca.jacobian(r, m.s),
+                                                         ca.jacobian(r, P)])
+        Pm, Dm = ca.MX.sym("P", nd), ca.MX.sym("D", D.numel())
+        x0_m, x0_P, p_m, p_Pm, L_m, L_Pm, sf, sf_P = static(Pm, Dm)
+        out = F(x0=ca.vertcat(x0_m, ca.vec(x0_P)), p=ca.vertcat(p_m, L_m, ca.vec(p_Pm), ca.vec(L_Pm)))["xf"]
+        xf, Sf = out[:nx], ca.reshape(out[nx:], nx, nd)
+        rf, r_x, r_s, r_P = final(xf, sf, Pm, Dm)
+        self._flight = ca.Function("shooting_flight", [Pm, Dm], [rf, ca.mtimes(r_x, Sf) + ca.mtimes(r_s, sf_P) + r_P,
+                                                                  xf], ["P", "D"], ["r", "jac_r_P", "xf"])
+
+    def _evaluate(self, P, D):
+        r, J, xf = self._flight(P, D)
+        return r.full().ravel(), J.full(), xf.full().ravel()
 
     def solve(self, data: Mapping | None = None, *, guess: Mapping | None = None) -> ShootingResult:
         """Find the decision parameters for the given data.
@@ -129,25 +160,55 @@ class ShootingSolver:
             if unknown:
                 raise ProblemError(f"shooting reference: unknown {what} {unknown[0]!r}; known: {', '.join(known)}")
         D = np.array([float(data.get(n, self.problem.data_vars[n][2])) for n in self.data_names])
-        P0 = np.array([float(guess.get(n, d.guess)) for n, d in self.problem.decisions.items()])
+        P = np.array([float(guess.get(n, d.guess)) for n, d in self.problem.decisions.items()])
+        names = self.decision_names
         tic = time.perf_counter()
         try:
-            root = np.asarray(self._rootfinder(P0, D)).reshape(-1)
-        except RuntimeError as err:                # CVODES failed on an iterate (e.g. a guard crossed)
-            return ShootingResult(False, f"Newton (CVODES shooting) failed: the integration failed at an "
-                                         f"iterate ({str(err).splitlines()[-1]}); try another guess of "
-                                         f"{', '.join(self.decision_names)}", dict(zip(self.decision_names, P0)),
-                                  {}, {}, time.perf_counter() - tic)
+            r, J, xf = self._evaluate(P, D)
+        except RuntimeError as err:                # CVODES failed (e.g. a guard crossed)
+            return ShootingResult(False, f"Newton (CVODES shooting) failed: the integration failed at the "
+                                         f"guess ({str(err).splitlines()[-1]}); try another guess of "
+                                         f"{', '.join(names)}", dict(zip(names, P.tolist())),
+                                  {}, {}, time.perf_counter() - tic, 0, 1)
+        flights, iterations, failure = 1, 0, None
+        while True:
+            worst = float(np.max(np.abs(r))) if r.size else 0.0
+            if not np.isfinite(worst):
+                failure = "non-finite residual"
+                break
+            if worst <= self.tol:
+                break
+            if iterations >= self.max_iter:
+                failure = f"no convergence in {iterations} iterations"
+                break
+            try:
+                step = np.linalg.solve(J, -r)
+            except np.linalg.LinAlgError:
+                failure = "singular Jacobian"
+                break
+            alpha, accepted = 1.0, None
+            while accepted is None and alpha >= 1e-6:              # backtracking on max |r|
+                trial = P + alpha * step
+                try:
+                    r_t, J_t, xf_t = self._evaluate(trial, D)
+                    flights += 1
+                    if np.all(np.isfinite(r_t)) and np.max(np.abs(r_t)) <= (1.0 - 0.5 * alpha) * worst:
+                        accepted = (trial, r_t, J_t, xf_t)
+                except RuntimeError:                                # the integration failed: shorter step
+                    flights += 1
+                alpha *= 0.5
+            iterations += 1
+            if accepted is None:
+                failure = "the line search found no descent step"
+                break
+            P, r, J, xf = accepted
         elapsed = time.perf_counter() - tic
-        stats = self._rootfinder.stats()
-        xf = np.asarray(self._final_state(root, D)).reshape(-1)
-        names = [c.name for c in self.problem.final_conditions]
-        residuals = dict(zip(names, np.asarray(self._residual(root, D)).reshape(-1).tolist()))
-        ok = bool(stats.get("success", False)) and np.all(np.isfinite(root))
+        residuals = dict(zip([c.name for c in self.problem.final_conditions], r.tolist()))
+        ok = failure is None and bool(np.all(np.isfinite(P)))
         worst = max((abs(v) for v in residuals.values()), default=0.0)
-        message = ("Newton (CVODES shooting) converged" if ok else
-                   f"Newton (CVODES shooting) failed ({stats.get('return_status') or 'no convergence'}, largest "
-                   f"residual {worst:.3g} after {stats.get('iter_count', '?')} iterations); try another guess "
-                   f"of {', '.join(self.decision_names)} or a looser tol")
-        return ShootingResult(ok, message, dict(zip(self.decision_names, root.tolist())),
-                              dict(zip(self.problem.model.state_names, xf.tolist())), residuals, elapsed)
+        message = (f"Newton (CVODES shooting) converged in {iterations} iterations ({flights} flights)" if ok else
+                   f"Newton (CVODES shooting) failed ({failure}, largest residual {worst:.3g} after {iterations} "
+                   f"iterations); try another guess of {', '.join(names)} or a looser tol")
+        return ShootingResult(ok, message, dict(zip(names, P.tolist())),
+                              dict(zip(self.problem.model.state_names, xf.tolist())), residuals, elapsed,
+                              iterations, flights)
