@@ -33,6 +33,7 @@ from ..models.projectile import ARROW_7_3_4, ProjectileCase
 from ..units import convert
 from .problem import OptimalControlProblem, ProblemError
 from .solution import Solution
+from .transcription import SOLVERS
 
 __all__ = ["ProjectileLaunch", "LaunchResult", "launch_state"]
 
@@ -133,11 +134,21 @@ class ProjectileLaunch:
         Intervals of the time-domain (high-arc) problem.
     ipopt : dict, optional
         Extra Ipopt options.
+    solver : {"auto", "ipopt", "newton"}
+        Solver of the target problems (see :meth:`CollocationSolver.solve`; the maximum
+        range and the envelope are optimisations, always Ipopt's). ``"auto"``, the
+        default: Ipopt for the first solve of :meth:`elevation` (from a vacuum or
+        simulated guess, with the arc's bounds), Newton on the same collocation equations
+        for the warm re-solves of :meth:`resolve` (Ipopt if Newton fails) — the same
+        answer, about six times faster (``benchmarks/bow_elevation.py``).
     """
 
     def __init__(self, case: ProjectileCase = ARROW_7_3_4, *, intervals: int = 6, degree: int = 5,
                  points: str = "legendre", range_intervals: int = 16, time_intervals: int = 60,
-                 ipopt: dict | None = None):
+                 ipopt: dict | None = None, solver: str = "auto"):
+        if solver not in SOLVERS:
+            raise ProblemError(f"solver must be one of {', '.join(map(repr, SOLVERS))}, got {solver!r}")
+        self.default_solver = solver
         self.case = case
         self.time_model = case.model()
         self.model = self.time_model.with_independent("x_f")
@@ -355,7 +366,7 @@ class ProjectileLaunch:
         return result
 
     def elevation(self, range: float, *, height: float = 0.0, speed: float | None = None, wind: float = 0.0,
-                  arc: str = "low") -> LaunchResult:
+                  arc: str = "low", solver: str | None = None) -> LaunchResult:
         """Launch elevation that puts the projectile at ``height`` at ``range``.
 
         Parameters
@@ -372,6 +383,8 @@ class ProjectileLaunch:
             Below or above the launch angle whose flight reaches the highest point at
             ``range`` (:meth:`envelope`; on level ground both arcs also lie on either
             side of the angle of maximum range).
+        solver : {"auto", "ipopt", "newton"}, optional
+            Solver of the target NLP (default: the ``solver`` option of this object).
 
         Returns
         -------
@@ -381,6 +394,7 @@ class ProjectileLaunch:
         """
         if arc not in ("low", "high"):
             raise ProblemError(f"arc must be 'low' or 'high', got {arc!r}")
+        method = self._solver(solver)
         if not (math.isfinite(range) and range > 0):
             raise ProblemError(f"range must be a positive distance, got {range} ft")
         data = self._data(height, speed, wind)
@@ -412,7 +426,7 @@ class ProjectileLaunch:
                                            f"{data['H']:.4g} ft", math.nan, range, height,
                                     max_range=best.max_range)
         self._last = (solver, (lo, hi))
-        sol = solver.solve({**data, "R": float(range)}, guess=guess, bounds={"theta0": (lo, hi)})
+        sol = solver.solve({**data, "R": float(range)}, guess=guess, bounds={"theta0": (lo, hi)}, solver=method)
         result = self._answer(sol, data, float(range), what=f"{arc}-arc elevation")
         return replace(result, max_range=best.max_range)
 
@@ -438,7 +452,7 @@ class ProjectileLaunch:
         return (sol.parameters["theta0"], -sol.final_state["z_f"]) if sol.success else None
 
     def resolve(self, range: float, *, height: float = 0.0, speed: float | None = None,
-                wind: float = 0.0) -> LaunchResult:
+                wind: float = 0.0, solver: str | None = None) -> LaunchResult:
         """Re-solve the target NLP warm-started from its last solution (same arc bounds).
 
         The parametric re-solve: no rebuild, no maximum-range check; use after
@@ -447,21 +461,29 @@ class ProjectileLaunch:
 
         Parameters
         ----------
-        range, height, speed, wind
+        range, height, speed, wind, solver
             As for :meth:`elevation`.
         """
+        method = self._solver(solver)
         if self._last is None:
             raise ProblemError("resolve() needs a previous elevation() solve to start from")
-        solver, bounds = self._last
+        target, bounds = self._last
         data = self._data(height, speed, wind)
-        sol = solver.solve({**data, "R": float(range)}, bounds={"theta0": bounds})
+        sol = target.solve({**data, "R": float(range)}, bounds={"theta0": bounds}, solver=method)
         return self._answer(sol, data, float(range), what="elevation")
+
+    def _solver(self, solver: str | None) -> str:
+        if solver is None:
+            return self.default_solver
+        if solver not in SOLVERS:
+            raise ProblemError(f"solver must be one of {', '.join(map(repr, SOLVERS))}, got {solver!r}")
+        return solver
 
     def _answer(self, sol: Solution, data: dict, R: float, what: str) -> LaunchResult:
         if not sol.success:
             return LaunchResult(False, f"{what}: {sol.message}", math.nan, R, data["H"], solution=sol)
-        end = sol.trajectory.final
-        alpha = float(np.max(np.abs(sol.trajectory["alpha"])))
+        end = sol.final
+        alpha = float(np.max(np.abs(sol.values("alpha"))))
         note = "" if alpha <= SMALL_ALPHA else (
             f"; note: |α| reaches {math.degrees(alpha):.1f}° on this flight, but 7.3.33–7.3.35 assume a small "
             f"angle of attack: the answer holds for the model, not for a real arrow")

@@ -395,7 +395,8 @@ class OptimalControlProblem:
         ----------
         **options
             Passed to :class:`~aerotraj.ocp.transcription.CollocationSolver`
-            (``ipopt`` options, ``tol``).
+            (``ipopt`` options, ``tol``; ``solver``, ``newton_tol``, ``linear_solver`` of
+            the Newton solve of a square problem).
 
         Returns
         -------

@@ -1,9 +1,12 @@
 """The result of a collocation solve: :class:`Solution`, checked by :meth:`Solution.verify`.
 
-A solution carries Ipopt's verdict (``success``, ``status``, ``message``, iterations,
-time), the decision parameters, the objective, and the trajectory — the same
+A solution carries its solver's verdict (``method``: Ipopt, or Newton for a square
+problem; ``success``, ``status``, ``message``, iterations, time), the decision
+parameters, the objective, and the trajectory — the same
 :class:`~aerotraj.trajectory.Trajectory` type a simulation returns, sampled at the mesh
-and collocation points and interpolated between them with the collocation polynomials.
+and collocation points and interpolated between them with the collocation polynomials,
+built on first access (:meth:`Solution.values` and :attr:`Solution.final` give signals
+without it).
 :meth:`Solution.verify` re-simulates the optimum with CVODES from the optimal initial
 state and parameters and reports how far the simulation ends from the final conditions
 (the miss distance, for a target problem) and from the collocation states.
@@ -15,6 +18,7 @@ import math
 from dataclasses import dataclass
 from functools import cached_property
 
+import casadi as ca
 import numpy as np
 
 from ..trajectory import Trajectory
@@ -52,19 +56,24 @@ class Solution:
     """An optimal-control solution (in the style of scipy's ``OptimizeResult``).
 
     Made by :meth:`CollocationSolver.solve` from the ``solver`` that produced it, the
-    raw ``nlp`` result and ``stats`` of Ipopt, the ``data`` vector it was solved for
-    and its wall ``solve_time`` [s].
+    raw ``nlp`` result and ``stats`` of the NLP solver, the ``data`` vector it was solved
+    for, its wall ``solve_time`` [s] and a ``note`` for the message (why Ipopt rather
+    than Newton, for instance).
 
     Attributes
     ----------
     success : bool
-        Ipopt converged (and every model guard holds along the solution).
+        The solver converged (and every model guard holds along the solution).
+    method : str
+        The solver that produced this answer: ``"ipopt"`` or ``"newton"`` (Newton's
+        method on the equations of a square problem, :mod:`aerotraj.ocp.newton`).
     status : str
-        Ipopt's return status (``"Solve_Succeeded"``, ``"Infeasible_Problem_Detected"`` …).
+        Its return status: Ipopt's (``"Solve_Succeeded"``, ``"Infeasible_Problem_Detected"``
+        …); ``"Solve_Succeeded"`` for a converged Newton solve.
     message : str
-        What happened and, on failure, what to try.
+        What happened (which solver, and why), and on failure what to try.
     iterations : int
-        Ipopt iterations.
+        Ipopt iterations, or Newton iterations (Jacobian evaluations).
     objective : float
         Value of the stated objective (terminal + integral, with its sign as stated).
     parameters : dict
@@ -72,44 +81,56 @@ class Solution:
     data : dict
         The problem data (and model parameters) the solve used.
     stats : dict
-        Ipopt/CasADi statistics (``solver.stats()``).
+        Solver statistics: ``solver.stats()`` of Ipopt with ``"solver": "ipopt"`` (and
+        ``"newton"``: the statistics of a Newton attempt that failed), or those of
+        Newton (``"solver": "newton"``, ``linear_solver``, ``iter_count``, ``residual``).
     nlp : dict
         Raw NLP result (``x``, ``f``, ``g``, ``lam_x``, ``lam_g``), the warm start of a
-        re-solve.
+        re-solve (a Newton solution has zero multipliers, those of a problem without
+        objective).
     solve_time : float
-        Wall time of the Ipopt call [s].
+        Wall time of the solver call [s].
     solver : CollocationSolver
         The solver (and problem) this solution belongs to.
     """
 
-    def __init__(self, solver, nlp: dict, stats: dict, data: np.ndarray, solve_time: float):
+    def __init__(self, solver, nlp: dict, stats: dict, data: np.ndarray, solve_time: float, note: str = ""):
         self.solver = solver
         self.nlp = nlp
         self.stats = dict(stats)
-        self.status = str(stats.get("return_status", "unknown"))
+        self.method = str(stats.get("solver", "ipopt"))
+        newton = self.method == "newton"
+        self.status = "Solve_Succeeded" if newton else str(stats.get("return_status", "unknown"))
         self.iterations = int(stats.get("iter_count", 0))
         self.solve_time = float(solve_time)
         prob = solver.problem
         self._decisions, self._Z, self._U = solver.unpack(nlp["x"])
         self._data = np.asarray(data, dtype=float)
-        self.parameters = dict(zip(solver.decision_names, map(float, self._decisions)))
-        self.data = dict(zip(solver.data_names, map(float, self._data)))
+        self.parameters = dict(zip(solver.decision_names, self._decisions.tolist()))
+        self.data = dict(zip(solver.data_names, self._data.tolist()))
         self.objective = prob.sense * float(nlp["f"][0])
-        self.start, self.end = solver.span_values(self._decisions, self._data)
+        start, end, bad = solver._post(nlp["x"], self._data)
+        self.start, self.end = float(start), float(end)
         converged = bool(stats.get("success", False))
-        guard = solver.violated_guard(self._Z, self._U, self._theta, self.end)
+        guard = solver.violated_guard(self._Z, self._U, self._theta, self.end) \
+            if bad.numel() and float(ca.mmax(bad)) > 0 else None
         self.success = converged and guard is None
+        suffix = f" ({note})" if note else ""
         if not converged:
             inf_pr = stats.get("iterations", {}).get("inf_pr", [math.nan])
             self.message = (f"Ipopt failed: {self.status} after {self.iterations} iterations (constraint "
                             f"violation {inf_pr[-1] if inf_pr else math.nan:.3g}); the solution holds the "
                             f"last iterate. Try a better guess, different bounds on the decision "
-                            f"parameters, or more intervals")
-        elif guard is not None:
-            self.message = (f"Ipopt converged but the model's equations are invalid along the solution: "
-                            f"{guard}")
+                            f"parameters, or more intervals{suffix}")
         else:
-            self.message = f"Ipopt: {self.status} in {self.iterations} iterations"
+            solved = (f"Newton (collocation equations, {stats.get('linear_solver')}): converged in "
+                      f"{self.iterations} iterations, largest scaled residual {stats.get('residual', math.nan):.1e}"
+                      if newton else f"Ipopt: {self.status} in {self.iterations} iterations")
+            if guard is not None:
+                self.message = (f"{solved.split(':')[0]} converged but the model's equations are invalid along "
+                                f"the solution: {guard}{suffix}")
+            else:
+                self.message = solved + suffix
 
     @property
     def _theta(self) -> np.ndarray:
@@ -154,10 +175,10 @@ class Solution:
         return np.einsum("nj,xnj->xn", basis, blocks[:, k, :]), k
 
     @cached_property
-    def trajectory(self) -> Trajectory:
-        """States, controls and outputs at the mesh and collocation points.
+    def _points(self):
+        """Independent variable, states, controls and outputs at the mesh and collocation points.
 
-        ``trajectory.at(s)`` evaluates the states with the collocation polynomials.
+        Radau's last point of an interval, which is the next mesh point, is kept once.
         """
         solver, prob = self.solver, self.solver.problem
         m, d = prob.model, prob.scheme.degree
@@ -165,15 +186,51 @@ class Solution:
         keep = np.ones(pts.size, dtype=bool)
         if prob.scheme.tau[-1] == 1.0:                                           # Radau: τ_d = next mesh point
             keep[d:-1:d + 1] = False
-        if not np.all(np.diff(pts[keep]) > 0):
-            raise ValueError(f"the solution's span [{self.start}, {self.end}] is empty or reversed "
-                             f"({self.message}); no trajectory to show")
         interval = np.minimum(np.arange(pts.size) // (d + 1), prob.intervals - 1)
         U = self._U[:, interval]
-        Y = solver.outputs_at(self._Z, U, self._theta, pts)
+        Y = solver.column_outputs(self.nlp["x"], self._data)
         signals = {n: self._Z[i, keep] for i, n in enumerate(m.state_names)}
         signals.update({n: U[i, keep] for i, n in enumerate(m.control_names)})
         signals.update({n: Y[i, keep] for i, n in enumerate(m.output_names)})
+        return pts[keep], signals
+
+    def values(self, name: str) -> np.ndarray:
+        """A signal at the mesh and collocation points (``trajectory[name]``, without building it).
+
+        Parameters
+        ----------
+        name : str
+            Signal name.
+        """
+        grid, signals = self._points
+        if name == self.solver.problem.model.independent.name:
+            return grid.copy()
+        if name not in signals:
+            raise KeyError(f"unknown signal {name!r}; signals: {', '.join(signals)}")
+        return signals[name].copy()
+
+    @property
+    def final(self) -> dict:
+        """The independent variable, states, controls and outputs at the end of the span, by name.
+
+        The same as ``trajectory.final``, without building the trajectory.
+        """
+        grid, signals = self._points
+        return {self.solver.problem.model.independent.name: float(grid[-1]),
+                **{n: float(v[-1]) for n, v in signals.items()}}
+
+    @cached_property
+    def trajectory(self) -> Trajectory:
+        """States, controls and outputs at the mesh and collocation points.
+
+        ``trajectory.at(s)`` evaluates the states with the collocation polynomials.
+        """
+        prob = self.solver.problem
+        m, d = prob.model, prob.scheme.degree
+        grid, signals = self._points
+        if not np.all(np.diff(grid) > 0):
+            raise ValueError(f"the solution's span [{self.start}, {self.end}] is empty or reversed "
+                             f"({self.message}); no trajectory to show")
         variables = [m.independent, *m.states, *m.controls, *m.outputs]
         states = m.state_names
 
@@ -181,10 +238,11 @@ class Solution:
             x, _ = self._state_at(s)
             return dict(zip(states, x[:, 0]))
 
-        meta = {"solver": "ipopt (direct collocation)", "status": self.status, "success": self.success,
+        meta = {"solver": f"{self.method} (direct collocation)", "status": self.status, "success": self.success,
                 "iterations": self.iterations, "objective": self.objective, "parameters": self.parameters,
                 "scheme": f"{prob.scheme.points} degree {d}, {prob.intervals} intervals"}
-        return Trajectory(m.independent.name, pts[keep], signals, units={v.name: v.unit for v in variables},
+        return Trajectory(m.independent.name, grid, {n: v.copy() for n, v in signals.items()},
+                          units={v.name: v.unit for v in variables},
                           descriptions={v.name: v.description for v in variables}, meta=meta,
                           interpolant=interpolant)
 
@@ -246,6 +304,6 @@ class Solution:
 
     def __repr__(self) -> str:
         params = ", ".join(f"{k}={v:.10g}" for k, v in self.parameters.items())
-        return (f"<Solution success={self.success} {self.status!r} iterations={self.iterations} "
+        return (f"<Solution success={self.success} {self.method} {self.status!r} iterations={self.iterations} "
                 f"objective={self.objective:.10g} {params}>")
 

@@ -11,6 +11,12 @@ mapped too (:mod:`aerotraj.ocp.blocks`). The NLP is built once, with the problem
 (model parameters and :meth:`OptimalControlProblem.data`) as NLP parameters, so a
 re-solve for new data never rebuilds; a second Ipopt instance on the same functions
 does the warm-started re-solves.
+
+A square problem (as many equality constraints as variables, no objective — a target
+problem such as the bow elevation) can also be solved by Newton's method on the same
+equations (:mod:`aerotraj.ocp.newton`), with Ipopt as the fallback: ``solve(...,
+solver="ipopt" | "newton" | "auto")``, and each :class:`Solution` says which solver
+produced it.
 """
 
 from __future__ import annotations
@@ -24,10 +30,16 @@ import numpy as np
 
 from .blocks import Block, assemble_nlp
 from .guess import initial_guess
+from .newton import SquareNewton, square_reason
 from .problem import OptimalControlProblem, ProblemError
 from .solution import Solution
 
-__all__ = ["CollocationSolver", "IPOPT_DEFAULTS", "IPOPT_WARM"]
+__all__ = ["CollocationSolver", "IPOPT_DEFAULTS", "IPOPT_WARM", "SOLVERS"]
+
+#: Values of ``solver=``: ``"ipopt"`` always; ``"newton"`` on a square problem (Ipopt if
+#: it is not square or Newton fails); ``"auto"``: Newton for the warm re-solves of a square
+#: problem, Ipopt for everything else.
+SOLVERS = ("ipopt", "newton", "auto")
 
 #: Ipopt options of every solve unless overridden (quiet; exact Hessian; MUMPS is the
 #: only linear solver here, and its scaling passes cost more than they give on these
@@ -68,6 +80,13 @@ class CollocationSolver:
     ipopt : mapping, optional
         Further Ipopt options (without the ``ipopt.`` prefix), overriding
         :data:`IPOPT_DEFAULTS`.
+    solver : {"ipopt", "newton", "auto"}
+        Default of :meth:`solve`'s ``solver``.
+    newton_tol : float
+        Newton's tolerance on the largest scaled residual (rows scaled by the magnitude
+        of their state, at least 1; see :mod:`aerotraj.ocp.newton`).
+    linear_solver : str
+        CasADi sparse linear solver of the Newton steps (``"qr"``; ``"csparse"``).
 
     Attributes
     ----------
@@ -76,9 +95,19 @@ class CollocationSolver:
         Size of the NLP.
     last : Solution or None
         The previous solution, the warm start of the next :meth:`solve`.
+    default_solver : str
+        The ``solver`` option.
+    square : bool
+        The NLP is a square system of equations (as many equality constraints as
+        variables, no inequality, no objective, no fixed variable): Newton applies.
+    square_reason : str
+        Why it is not square ("" if it is).
     """
 
-    def __init__(self, problem: OptimalControlProblem, *, tol: float = 1e-8, ipopt: Mapping | None = None):
+    def __init__(self, problem: OptimalControlProblem, *, tol: float = 1e-8, ipopt: Mapping | None = None,
+                 solver: str = "ipopt", newton_tol: float = 1e-12, linear_solver: str = "qr"):
+        self.default_solver = self._check_solver(solver)
+        self._newton_options = {"tol": float(newton_tol), "linear_solver": linear_solver}
         self.problem = problem
         m, sch = problem.model, problem.scheme
         d, N, nx, nu = sch.degree, problem.intervals, m.nx, m.nu
@@ -135,7 +164,19 @@ class CollocationSolver:
         self._solver = ca.nlpsol("ocp", "ipopt", nlp, {**opts, **derivatives})
         self._warm_options = {**opts, **{f"ipopt.{k}": v for k, v in {**IPOPT_WARM, **user}.items()}}
         self._warm_solver = None
+        self._post = self._post_function(ncol)
+        reason = square_reason(self.n_variables, self._lbg, self._ubg, self._lbx, self._ubx,
+                               not ca.depends_on(nlp["f"], nlp["x"]))
+        self.square, self.square_reason = reason is None, reason or ""
+        self._square_newton = None
+        self._column_outputs = None
         self.last: Solution | None = None
+
+    @staticmethod
+    def _check_solver(solver):
+        if solver not in SOLVERS:
+            raise ProblemError(f"solver must be one of {', '.join(map(repr, SOLVERS))}, got {solver!r}")
+        return solver
 
     # -- construction helpers ----------------------------------------------------------
     def _blocks(self, interval, pointwise, terminal):
@@ -198,6 +239,77 @@ class CollocationSolver:
             lbg.append(np.asarray(lo, dtype=float))
             ubg.append(np.asarray(hi, dtype=float))
         return blocks, lbg, ubg
+
+    def _post_function(self, ncol) -> ca.Function:
+        """``(w, p) -> (start, end, violations per guard)``: what every Solution needs, in one call."""
+        n_dec, nx, _, nu, N = self._shape
+        d = self.problem.scheme.degree
+        w, D = ca.SX.sym("w", self.n_variables), ca.SX.sym("p", len(self.data_names))
+        th = ca.vertcat(w[:n_dec], D)
+        s0, sf = self._span(th)
+        bad = ca.SX(0, 1)
+        if self._guards is not None:
+            Z = ca.reshape(w[n_dec:n_dec + nx * ncol], nx, ncol)
+            U = ca.reshape(w[n_dec + nx * ncol:], nu, N)
+            cols = np.minimum(np.arange(ncol) // (d + 1), N - 1).tolist()
+            pts = s0 + (sf - s0) * ca.DM(self.points(0.0, 1.0)).T
+            G = self._guards(Z, U[:, cols], self._theta_to_p(th), pts)
+            bad = ncol - ca.sum2(G > 0)                         # NaN counts as a violation
+        return ca.Function("solution_post", [w, D], [s0, sf, bad], ["w", "p"], ["start", "end", "bad"])
+
+    def _row_scale_function(self) -> ca.Function:
+        """``w -> s``: each constraint row's scale, ``max(1, max |v|)`` of the variable it is about.
+
+        Collocation and continuity rows belong to their state; a boundary condition on a
+        plain state, control or decision to that variable; other rows have scale 1.
+        """
+        prob = self.problem
+        n_dec, nx, ncol, nu, N = self._shape
+        d = prob.scheme.degree
+        one = nx + nu + n_dec
+        npath = len(self._path_constraints())
+        per = np.concatenate([np.tile(np.arange(nx), d), np.arange(nx), np.full(npath * len(self._path_cols), one)])
+
+        def group(c):
+            kind = self._plain(c.expr)
+            return one if kind is None else {"state": 0, "control": nx, "decision": nx + nu}[kind[0]] + kind[1]
+
+        groups = np.concatenate([np.tile(per, N), [group(c) for c in prob.initial_conditions],
+                                 [group(c) for c in prob.final_conditions], np.full(npath, one)]).astype(int)
+        assert groups.size == self.n_constraints, (groups.size, self.n_constraints)
+        w = ca.SX.sym("w", self.n_variables)
+        Z = ca.reshape(w[n_dec:n_dec + nx * ncol], nx, ncol)
+        U = ca.reshape(w[n_dec + nx * ncol:], nu, N)
+        mags = [ca.mmax(ca.fabs(Z[i, :])) for i in range(nx)] + [ca.mmax(ca.fabs(U[j, :])) for j in range(nu)]
+        mags += [ca.fabs(w[k]) for k in range(n_dec)]
+        scales = ca.vertcat(*[ca.fmax(1.0, v) for v in mags], ca.SX(1.0))
+        return ca.Function("row_scale", [w], [scales[groups.tolist()]], ["w"], ["s"])
+
+    def _newton(self) -> SquareNewton:
+        """The Newton solver of the square NLP, created on first use."""
+        if self._square_newton is None:
+            nlp, derivatives = self._nlp
+            self._square_newton = SquareNewton(nlp, derivatives["jac_g"], self._lbg, self._row_scale_function(),
+                                               **self._newton_options)
+        return self._square_newton
+
+    def variable_name(self, i: int) -> str:
+        """What NLP variable ``i`` is (``"theta0"``, ``"z_f at point 12 of 37"``, ``"control a in interval 3"``).
+
+        Parameters
+        ----------
+        i : int
+            Index into the NLP vector.
+        """
+        n_dec, nx, ncol, nu, N = self._shape
+        m = self.problem.model
+        if i < n_dec:
+            return self.decision_names[i]
+        if i < n_dec + nx * ncol:
+            col, state = divmod(i - n_dec, nx)
+            return f"{m.state_names[state]} at point {col} of {ncol}"
+        k, j = divmod(i - n_dec - nx * ncol, nu)
+        return f"control {m.control_names[j]} in interval {k}"
 
     def _plain(self, expr):
         """``("state"|"control"|"decision", index)`` if ``expr`` is one of those symbols."""
@@ -293,6 +405,26 @@ class CollocationSolver:
         h = self.problem.model.h
         return np.asarray(h(X, U_cols, self.model_p(theta), np.reshape(pts, (1, -1)))).reshape(h.size1_out(0), -1)
 
+    def column_outputs(self, w, data) -> np.ndarray:
+        """Model outputs at every state column of the NLP vector ``w``, shape ``(ny, ncol)``.
+
+        One call of a function built once (the span and the model parameters from the
+        decisions and ``data``, the outputs mapped over the columns).
+        """
+        if self._column_outputs is None:
+            prob = self.problem
+            m, d = prob.model, prob.scheme.degree
+            n_dec, nx, ncol, nu, N = self._shape
+            ws, D = ca.SX.sym("w", self.n_variables), ca.SX.sym("p", len(self.data_names))
+            th = ca.vertcat(ws[:n_dec], D)
+            s0, sf = self._span(th)
+            Z = ca.reshape(ws[n_dec:n_dec + nx * ncol], nx, ncol)
+            U = ca.reshape(ws[n_dec + nx * ncol:], nu, N)[:, np.minimum(np.arange(ncol) // (d + 1), N - 1).tolist()]
+            pts = s0 + (sf - s0) * ca.DM(self.points(0.0, 1.0)).T
+            Y = m.h.map(ncol)(Z, U, self._theta_to_p(th), pts)
+            self._column_outputs = ca.Function("column_outputs", [ws, D], [Y], ["w", "p"], ["y"])
+        return self._column_outputs(w, data).full()
+
     def violated_guard(self, Z, U, theta, end) -> str | None:
         """Message of the first model guard violated at a state column, or None."""
         if self._guards is None:
@@ -329,7 +461,7 @@ class CollocationSolver:
         return self._warm_solver
 
     def solve(self, data: Mapping | None = None, *, guess=None, bounds: Mapping | None = None,
-              warm: bool = True) -> Solution:
+              warm: bool = True, solver: str | None = None) -> Solution:
         """Solve the NLP for the given data.
 
         Parameters
@@ -345,6 +477,13 @@ class CollocationSolver:
             New bounds of decision parameters for this solve.
         warm : bool
             Start from the previous solution's primal-dual point when ``guess`` is None.
+        solver : {"ipopt", "newton", "auto"}, optional
+            ``"ipopt"``: Ipopt. ``"newton"``: Newton's method on the equations of a square
+            problem (:mod:`aerotraj.ocp.newton`), from the same starting point; Ipopt if
+            the problem is not square, or if Newton fails or its root lies outside the
+            bounds. ``"auto"``: Newton for a warm re-solve of a square problem, Ipopt
+            otherwise. Default: the solver's ``solver`` option. ``Solution.method`` says
+            which solver produced the answer.
 
         Returns
         -------
@@ -352,27 +491,46 @@ class CollocationSolver:
             Check ``success``; on failure ``message`` gives Ipopt's status and the
             solution holds the last iterate.
         """
+        method = self.default_solver if solver is None else self._check_solver(solver)
         p = self.data_vector(data)
-        lbx, ubx = self._lbx.copy(), self._ubx.copy()
-        for name, (lo, hi) in dict(bounds or {}).items():
-            if name not in self.decision_names:
-                raise ProblemError(f"bounds given for {name!r}, which is not a decision parameter; "
-                                   f"decisions: {', '.join(self.decision_names) or '(none)'}")
-            if not float(lo) < float(hi):
-                raise ProblemError(f"bounds of {name!r}: lower {lo} must be below upper {hi}")
-            i = self.decision_names.index(name)
-            lbx[i], ubx[i] = float(lo), float(hi)
-        args = {"p": p, "lbx": lbx, "ubx": ubx, "lbg": self._lbg, "ubg": self._ubg}
-        if guess is None and warm and self.last is not None:
-            args.update(x0=self.last.nlp["x"], lam_x0=self.last.nlp["lam_x"], lam_g0=self.last.nlp["lam_g"])
-            solver = self._warm()
+        lbx, ubx = self._lbx, self._ubx
+        if bounds:
+            lbx, ubx = lbx.copy(), ubx.copy()
+            for name, (lo, hi) in dict(bounds).items():
+                if name not in self.decision_names:
+                    raise ProblemError(f"bounds given for {name!r}, which is not a decision parameter; "
+                                       f"decisions: {', '.join(self.decision_names) or '(none)'}")
+                if not float(lo) < float(hi):
+                    raise ProblemError(f"bounds of {name!r}: lower {lo} must be below upper {hi}")
+                i = self.decision_names.index(name)
+                lbx[i], ubx[i] = float(lo), float(hi)
+        warm_start = guess is None and warm and self.last is not None
+        x0 = self.last.nlp["x"] if warm_start else initial_guess(self, guess, p)
+        note, newton_stats = "", None
+        if method == "newton" or (method == "auto" and warm_start):
+            if self.square:
+                w, info, failure = self._newton().solve(x0, p, lbx, ubx, self.variable_name)
+                if failure is None:
+                    zeros_x, zeros_g = np.zeros(self.n_variables), np.zeros(self.n_constraints)
+                    nlp = {"x": w, "f": info.pop("f"), "g": info.pop("g"), "lam_x": zeros_x, "lam_g": zeros_g}
+                    self.last = Solution(self, nlp, info, p, info["t_wall_total"])
+                    return self.last
+                note = f"Newton failed: {failure}; solved by Ipopt from the same start"
+                newton_stats = {k: v for k, v in info.items() if k not in ("f", "g")}
+            elif method == "newton":
+                note = f"Newton does not apply: {self.square_reason}; solved by Ipopt"
+        args = {"x0": x0, "p": p, "lbx": lbx, "ubx": ubx, "lbg": self._lbg, "ubg": self._ubg}
+        if warm_start:
+            args.update(lam_x0=self.last.nlp["lam_x"], lam_g0=self.last.nlp["lam_g"])
+            ipopt = self._warm()
         else:
-            args["x0"] = initial_guess(self, guess, p)
-            solver = self._solver
+            ipopt = self._solver
         tic = time.perf_counter()
-        result = solver(**args)
+        result = ipopt(**args)
         elapsed = time.perf_counter() - tic
-        stats = solver.stats()
-        nlp = {k: np.asarray(v).reshape(-1) for k, v in result.items()}
-        self.last = Solution(self, nlp, stats, p, elapsed)
+        stats = {**ipopt.stats(), "solver": "ipopt"}
+        if newton_stats is not None:
+            stats["newton"] = newton_stats
+        nlp = {k: v.full().ravel() for k, v in result.items()}
+        self.last = Solution(self, nlp, stats, p, elapsed, note=note)
         return self.last
