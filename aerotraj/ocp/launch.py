@@ -139,8 +139,9 @@ class ProjectileLaunch:
         range and the envelope are optimisations, always Ipopt's). ``"auto"``, the
         default: Ipopt for the first solve of :meth:`elevation` (from a vacuum or
         simulated guess, with the arc's bounds), Newton on the same collocation equations
-        for the warm re-solves of :meth:`resolve` (Ipopt if Newton fails) — the same
-        answer, about six times faster (``benchmarks/bow_elevation.py``).
+        for the warm re-solves of :meth:`resolve` (Ipopt if Newton fails): the same
+        answer to 1e-9°, the solve about six times faster (0.5 ms against 3.1 ms for the
+        100-yd target here, ``benchmarks/bow_elevation.py``).
     """
 
     def __init__(self, case: ProjectileCase = ARROW_7_3_4, *, intervals: int = 6, degree: int = 5,

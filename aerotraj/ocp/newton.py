@@ -30,6 +30,8 @@ import time
 import casadi as ca
 import numpy as np
 
+from ._buffers import BufferedCall
+
 __all__ = ["SquareNewton", "square_reason"]
 
 #: A Newton step this small (in the variables' units) ends the iteration: the iterate is
@@ -102,15 +104,16 @@ class SquareNewton:
         rhs = ca.DM(np.asarray(lbg, dtype=float))
         residual = (nlp["g"] - rhs) * inv
         g, J = jac_g(W, P)
-        self._residual = ca.Function("collocation_residual", [W, P], [residual, nlp["g"], nlp["f"]],
-                                     ["w", "p"], ["r", "g", "f"])
+        check = ca.Function("collocation_residual", [W, P], [residual, nlp["g"], nlp["f"]], ["w", "p"],
+                            ["r", "g", "f"])
+        self._residual = BufferedCall(check)
         oracle = ca.Function("collocation_equations", [W, P], [residual], ["w", "p"], ["r"])
         jacobian = ca.Function("collocation_jacobian", [W, P], [ca.mtimes(ca.diag(inv), J), (g - rhs) * inv],
                                ["w", "p"], ["jac_r_w", "r"])
-        self._rootfinder = ca.rootfinder("collocation_newton", "newton", oracle, {
+        self._rootfinder = BufferedCall(ca.rootfinder("collocation_newton", "newton", oracle, {
             "linear_solver": linear_solver, "jacobian_function": jacobian, "abstol": self.tol,
             "abstolStep": STEP_TOL, "max_iter": int(max_iter), "line_search": True, "error_on_fail": False,
-            "print_time": False})
+            "print_time": False}))
 
     def solve(self, w0, p, lbx, ubx, names=None) -> tuple[np.ndarray, dict, str | None]:
         """Newton from ``w0`` for the parameters ``p``; the root must lie within ``[lbx, ubx]``.
@@ -138,13 +141,13 @@ class SquareNewton:
         tic = time.perf_counter()
         failure = None
         try:
-            w = self._rootfinder(w0, p).full().ravel()
+            w = self._rootfinder(w0, p)[0]
             stats = self._rootfinder.stats()
         except RuntimeError as err:                   # an evaluation failed at an iterate
             w, stats = np.asarray(w0, dtype=float), {"return_status": "evaluation_failed", "iter_count": 0}
             failure = f"an evaluation failed ({str(err).splitlines()[-1]})"
         if failure is None:
-            residual, g, f = (a.full().ravel() for a in self._residual(w, p))
+            residual, g, f = self._residual(w, p)
         else:
             residual, g, f = np.full(np.size(w0), np.nan), None, None
         worst = float(np.max(np.abs(residual))) if residual.size else 0.0

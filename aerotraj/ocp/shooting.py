@@ -17,7 +17,8 @@ transcription.
 
 The sensitivities are integrated as ordinary states rather than through CasADi's
 derivative of the integrator (``integrator.factory(..., "fwd:x0")``), which gives the
-same numbers at about four times the cost for this model (``benchmarks/bow_elevation.py``).
+same numbers at about 3.5 times the cost for this model (2.0 against 0.57 ms for one
+flight at rtol 1e-12; the solve went from 7.2 to 2.5 ms with it).
 """
 
 from __future__ import annotations

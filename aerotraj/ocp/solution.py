@@ -18,7 +18,6 @@ import math
 from dataclasses import dataclass
 from functools import cached_property
 
-import casadi as ca
 import numpy as np
 
 from ..trajectory import Trajectory
@@ -110,10 +109,9 @@ class Solution:
         self.data = dict(zip(solver.data_names, self._data.tolist()))
         self.objective = prob.sense * float(nlp["f"][0])
         start, end, bad = solver._post(nlp["x"], self._data)
-        self.start, self.end = float(start), float(end)
+        self.start, self.end = float(start[0]), float(end[0])
         converged = bool(stats.get("success", False))
-        guard = solver.violated_guard(self._Z, self._U, self._theta, self.end) \
-            if bad.numel() and float(ca.mmax(bad)) > 0 else None
+        guard = solver.violated_guard(self._Z, self._U, self._theta, self.end) if np.any(bad > 0) else None
         self.success = converged and guard is None
         suffix = f" ({note})" if note else ""
         if not converged:

@@ -28,6 +28,7 @@ from typing import Mapping
 import casadi as ca
 import numpy as np
 
+from ._buffers import BufferedCall
 from .blocks import Block, assemble_nlp
 from .guess import initial_guess
 from .newton import SquareNewton, square_reason
@@ -161,7 +162,7 @@ class CollocationSolver:
         opts.update({f"ipopt.{k}": v for k, v in {**IPOPT_DEFAULTS, **user}.items()})
         self.options = opts
         self._nlp = (nlp, derivatives)
-        self._solver = ca.nlpsol("ocp", "ipopt", nlp, {**opts, **derivatives})
+        self._solver = BufferedCall(ca.nlpsol("ocp", "ipopt", nlp, {**opts, **derivatives}))
         self._warm_options = {**opts, **{f"ipopt.{k}": v for k, v in {**IPOPT_WARM, **user}.items()}}
         self._warm_solver = None
         self._post = self._post_function(ncol)
@@ -170,6 +171,7 @@ class CollocationSolver:
         self.square, self.square_reason = reason is None, reason or ""
         self._square_newton = None
         self._column_outputs = None
+        self._zeros_x, self._zeros_g = np.zeros(self.n_variables), np.zeros(self.n_constraints)
         self.last: Solution | None = None
 
     @staticmethod
@@ -255,7 +257,8 @@ class CollocationSolver:
             pts = s0 + (sf - s0) * ca.DM(self.points(0.0, 1.0)).T
             G = self._guards(Z, U[:, cols], self._theta_to_p(th), pts)
             bad = ncol - ca.sum2(G > 0)                         # NaN counts as a violation
-        return ca.Function("solution_post", [w, D], [s0, sf, bad], ["w", "p"], ["start", "end", "bad"])
+        post = ca.Function("solution_post", [w, D], [s0, sf, bad], ["w", "p"], ["start", "end", "bad"])
+        return BufferedCall(post)
 
     def _row_scale_function(self) -> ca.Function:
         """``w -> s``: each constraint row's scale, ``max(1, max |v|)`` of the variable it is about.
@@ -422,8 +425,9 @@ class CollocationSolver:
             U = ca.reshape(ws[n_dec + nx * ncol:], nu, N)[:, np.minimum(np.arange(ncol) // (d + 1), N - 1).tolist()]
             pts = s0 + (sf - s0) * ca.DM(self.points(0.0, 1.0)).T
             Y = m.h.map(ncol)(Z, U, self._theta_to_p(th), pts)
-            self._column_outputs = ca.Function("column_outputs", [ws, D], [Y], ["w", "p"], ["y"])
-        return self._column_outputs(w, data).full()
+            outputs = ca.Function("column_outputs", [ws, D], [ca.densify(Y)], ["w", "p"], ["y"])
+            self._column_outputs = BufferedCall(outputs)
+        return self._column_outputs(w, data)[0]
 
     def violated_guard(self, Z, U, theta, end) -> str | None:
         """Message of the first model guard violated at a state column, or None."""
@@ -457,7 +461,8 @@ class CollocationSolver:
         """The warm-start solver: same NLP and derivative functions, created on first use."""
         if self._warm_solver is None:
             nlp, derivatives = self._nlp
-            self._warm_solver = ca.nlpsol("ocp_warm", "ipopt", nlp, {**self._warm_options, **derivatives})
+            warm = ca.nlpsol("ocp_warm", "ipopt", nlp, {**self._warm_options, **derivatives})
+            self._warm_solver = BufferedCall(warm)
         return self._warm_solver
 
     def solve(self, data: Mapping | None = None, *, guess=None, bounds: Mapping | None = None,
@@ -511,26 +516,23 @@ class CollocationSolver:
             if self.square:
                 w, info, failure = self._newton().solve(x0, p, lbx, ubx, self.variable_name)
                 if failure is None:
-                    zeros_x, zeros_g = np.zeros(self.n_variables), np.zeros(self.n_constraints)
-                    nlp = {"x": w, "f": info.pop("f"), "g": info.pop("g"), "lam_x": zeros_x, "lam_g": zeros_g}
+                    nlp = {"x": w, "f": info.pop("f"), "g": info.pop("g"), "lam_x": self._zeros_x.copy(),
+                           "lam_g": self._zeros_g.copy()}
                     self.last = Solution(self, nlp, info, p, info["t_wall_total"])
                     return self.last
                 note = f"Newton failed: {failure}; solved by Ipopt from the same start"
                 newton_stats = {k: v for k, v in info.items() if k not in ("f", "g")}
             elif method == "newton":
                 note = f"Newton does not apply: {self.square_reason}; solved by Ipopt"
-        args = {"x0": x0, "p": p, "lbx": lbx, "ubx": ubx, "lbg": self._lbg, "ubg": self._ubg}
         if warm_start:
-            args.update(lam_x0=self.last.nlp["lam_x"], lam_g0=self.last.nlp["lam_g"])
-            ipopt = self._warm()
+            lam_x, lam_g, ipopt = self.last.nlp["lam_x"], self.last.nlp["lam_g"], self._warm()
         else:
-            ipopt = self._solver
+            lam_x, lam_g, ipopt = self._zeros_x, self._zeros_g, self._solver
         tic = time.perf_counter()
-        result = ipopt(**args)
+        nlp = ipopt.named(x0=x0, p=p, lbx=lbx, ubx=ubx, lbg=self._lbg, ubg=self._ubg, lam_x0=lam_x, lam_g0=lam_g)
         elapsed = time.perf_counter() - tic
         stats = {**ipopt.stats(), "solver": "ipopt"}
         if newton_stats is not None:
             stats["newton"] = newton_stats
-        nlp = {k: v.full().ravel() for k, v in result.items()}
         self.last = Solution(self, nlp, stats, p, elapsed, note=note)
         return self.last
