@@ -181,6 +181,16 @@ def test_command_writes_result_json_and_plot(tmp_path, capsys):
     assert (tmp_path / "bow_elevation.png").stat().st_size > 10_000
 
 
+def test_command_newton_solver_gives_the_ipopt_answer(tmp_path):
+    answers = {}
+    for solver in ("ipopt", "newton"):
+        out = tmp_path / solver
+        assert cli.main(["bow-elevation", "--solver", solver, "--out", str(out)]) == 0
+        answers[solver] = json.loads((out / "result.json").read_text())
+    assert "Newton" in answers["newton"]["message"] and "Ipopt" in answers["ipopt"]["message"]
+    assert answers["newton"]["elevation_deg"] == pytest.approx(answers["ipopt"]["elevation_deg"], abs=1e-9)
+
+
 def test_script_unreachable_target_exits_1_with_message(tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(sys, "argv", ["bow_elevation.py", "--range", "400", "--out", str(tmp_path)])
     with pytest.raises(SystemExit) as stop:

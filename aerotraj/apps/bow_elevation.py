@@ -23,6 +23,7 @@ import argparse
 import math
 
 from ..ocp.launch import LaunchResult, ProjectileLaunch
+from ..ocp.transcription import SOLVERS
 from ..units import convert
 from ._common import (add_out_argument, finite_float, format_table, make_main, output_directory,
                       positive_float, reports_errors, write_result)
@@ -56,6 +57,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_launch_arguments(parser)
     parser.add_argument("--arc", choices=("low", "high"), default="low",
                         help="low or high arc (default low)")
+    parser.add_argument("--solver", choices=SOLVERS, default="ipopt",
+                        help="solver of the collocation equations: ipopt (default), newton (the square "
+                             "system by Newton, Ipopt if that fails) or auto")
     add_out_argument(parser, "bow_elevation.png")
 
 
@@ -108,7 +112,7 @@ def finish(prog: str, result: LaunchResult, record: dict, out, plot_name: str, t
 @reports_errors(PROG)
 def run(args: argparse.Namespace) -> int:
     """Solve, verify, print, and write the result files; exit status 1 if no answer."""
-    launch = ProjectileLaunch()
+    launch = ProjectileLaunch(solver=args.solver)
     R = convert(args.range, "yd", "ft")
     result = launch.elevation(R, arc=args.arc, **launch_data(args))
     record = result_json(result)
