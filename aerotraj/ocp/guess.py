@@ -1,6 +1,8 @@
 """Initial guesses for the collocation NLP: from a simulation, a trajectory or by hand.
 
-A guess is sampled at every mesh and collocation point. It may be
+A guess is sampled at every mesh and collocation point (states) and at every control
+point (controls: the interval midpoints for piecewise-constant controls, the
+Gauss–Lobatto points of each interval for polynomials). It may be
 
 * ``None`` or a mapping of decision guesses only: the model is simulated with CVODES
   (:func:`aerotraj.simulate.simulate`) from the initial state the initial conditions
@@ -96,15 +98,15 @@ def initial_guess(solver, guess, data: np.ndarray) -> np.ndarray:
         raise ProblemError(f"the guessed span runs from {start} to {end}: the end must exceed the start "
                            f"(check the data and the guesses of the decision parameters)")
     pts = solver.points(start, end)
-    mid = 0.5 * (pts[:-1:prob.scheme.degree + 1] + pts[prob.scheme.degree + 1::prob.scheme.degree + 1])
+    cpts = solver.control_points(start, end)
     names = m.state_names + m.control_names
     values = {}
     if traj is not None:
         values.update(_sample(traj, m.independent.name, pts, m.state_names))
-        values.update(_sample(traj, m.independent.name, mid, m.control_names))
+        values.update(_sample(traj, m.independent.name, cpts, m.control_names))
     for n in names:
         if n in given:
-            where = pts if n in m.state_names else mid
+            where = pts if n in m.state_names else cpts
             val = given[n]
             values[n] = np.asarray(val(where) if callable(val) else np.full(where.shape, float(val)), dtype=float)
     missing_states = [n for n in m.state_names if n not in values]
@@ -114,9 +116,9 @@ def initial_guess(solver, guess, data: np.ndarray) -> np.ndarray:
         sim = _simulated(solver, decisions, data, start, end, constant_controls)
         values.update({k: v for k, v in _sample(sim, m.independent.name, pts, missing_states).items()})
     for n in m.control_names:
-        values.setdefault(n, np.zeros(mid.shape))
+        values.setdefault(n, np.zeros(cpts.shape))
     Z = np.vstack([values[n] for n in m.state_names]) if m.nx else np.zeros((0, pts.size))
-    U = np.vstack([values[n] for n in m.control_names]) if m.nu else np.zeros((0, mid.size))
+    U = np.vstack([values[n] for n in m.control_names]) if m.nu else np.zeros((0, cpts.size))
     if not np.all(np.isfinite(Z)):
         bad = [n for n in m.state_names if not np.all(np.isfinite(values[n]))]
         raise ProblemError(f"the initial guess of state {bad[0]!r} is not finite")

@@ -18,7 +18,10 @@ A trajectory question about any :class:`~aerotraj.model.Model` is stated with sy
 * **path bounds** on states, controls and any expression
   (:meth:`~OptimalControlProblem.bound`);
 * an **objective** with terminal and integral terms
-  (:meth:`~OptimalControlProblem.minimize`, :meth:`~OptimalControlProblem.maximize`).
+  (:meth:`~OptimalControlProblem.minimize`, :meth:`~OptimalControlProblem.maximize`);
+* the **control parametrisation** (``control_degree``, ``continuous_controls``):
+  constant on each mesh interval, or a polynomial of degree ``k`` on each interval
+  (:class:`~aerotraj.ocp.collocation.ControlScheme`), optionally continuous.
 
 Expressions are CasADi SX expressions of the model's symbols (``model["z_f"]``, outputs
 such as ``model["alpha"]``, the independent variable, model parameters) and of the data
@@ -37,7 +40,7 @@ import casadi as ca
 import numpy as np
 
 from ..model import Model, Var, _unknown
-from .collocation import CollocationScheme
+from .collocation import CollocationScheme, ControlScheme
 
 __all__ = ["OptimalControlProblem", "ProblemError", "Decision", "Condition", "PathBound"]
 
@@ -131,6 +134,46 @@ class OptimalControlProblem:
     mesh : array_like, optional
         Mesh as ``N + 1`` increasing fractions of the span from 0 to 1 (default
         uniform); overrides ``intervals``.
+    control_degree : int
+        Parametrisation of the controls (:class:`~aerotraj.ocp.collocation.ControlScheme`):
+        ``0`` (default), one constant value per interval; ``k`` with
+        ``1 ≤ k ≤ degree``, in each interval the Lagrange polynomial of degree ``k``
+        through its values at ``k + 1`` Gauss–Lobatto control points (the interval's
+        ends included). The same polynomials enter the collocation equations and the
+        quadrature of the integral cost (both evaluated at the collocation points),
+        the path constraints on expressions, the solution's trajectory and its
+        re-simulation by :meth:`Solution.verify`. ``k ≤ degree − 1`` gives unique
+        controls. With ``k = degree`` a polynomial has one coefficient more than its
+        interval has collocation points, and the dynamics and the integral cost see
+        only its values there: discontinuous controls are then determined only up to,
+        in each interval, a polynomial vanishing at its collocation points, continuous
+        ones up to one such mode (which an initial condition on the control removes).
+        The states, the cost and the controls at the collocation points are unaffected;
+        the polynomials between them, the signal :meth:`Solution.verify` re-simulates,
+        are not.
+    continuous_controls : bool
+        For ``control_degree ≥ 1``: make the controls continuous across the mesh
+        points (neighbouring intervals share the value at their common mesh point).
+        Default ``False``: each interval has its own polynomial.
+
+    Attributes
+    ----------
+    model : Model
+        The dynamics.
+    scheme : CollocationScheme
+        Collocation points and coefficients.
+    control : ControlScheme
+        The control parametrisation.
+    mesh : ndarray
+        The ``N + 1`` mesh fractions of the span.
+
+    Notes
+    -----
+    A plain numeric bound on a control (``bound("delta", lower=..., upper=...)``)
+    bounds its values at the control points; between them a polynomial of degree
+    ``k ≥ 2`` may overshoot (degrees 0 and 1 stay within the bounds everywhere). A
+    bound on an expression of the controls is enforced at the mesh and collocation
+    points, where the polynomials are evaluated.
 
     Examples
     --------
@@ -146,11 +189,12 @@ class OptimalControlProblem:
     """
 
     def __init__(self, model: Model, *, intervals: int = 20, degree: int = 3, points: str = "legendre",
-                 mesh=None):
+                 mesh=None, control_degree: int = 0, continuous_controls: bool = False):
         if not isinstance(model, Model):
             raise ProblemError(f"model must be an aerotraj Model, got {type(model).__name__}")
         self.model = model
         self.scheme = CollocationScheme(degree, points)
+        self.control = self._control(control_degree, continuous_controls, self.scheme.degree)
         self.mesh = self._mesh(intervals, mesh)
         self.data_vars: dict[str, tuple[Var, ca.SX, float]] = {}
         for var in model.parameters:
@@ -164,6 +208,19 @@ class OptimalControlProblem:
         self.terminal_cost = ca.SX(0)
         self.integral_cost = ca.SX(0)
         self.sense = 1.0
+
+    @staticmethod
+    def _control(degree, continuous, collocation_degree: int) -> ControlScheme:
+        if isinstance(degree, bool) or not isinstance(degree, (int, np.integer)) \
+                or not 0 <= degree <= collocation_degree:
+            raise ProblemError(f"control_degree must be an integer from 0 (piecewise-constant controls) to the "
+                               f"collocation degree {collocation_degree}, got {degree!r}")
+        if not isinstance(continuous, (bool, np.bool_)):
+            raise ProblemError(f"continuous_controls must be True or False, got {continuous!r}")
+        if continuous and degree == 0:
+            raise ProblemError("continuous_controls=True needs control_degree >= 1: piecewise-constant "
+                               "controls (control_degree=0) cannot be continuous across the mesh points")
+        return ControlScheme(int(degree), bool(continuous))
 
     @staticmethod
     def _mesh(intervals, mesh) -> np.ndarray:
@@ -342,8 +399,9 @@ class OptimalControlProblem:
     def bound(self, expr, *, lower=None, upper=None, name: str | None = None) -> None:
         """Bound a state, control or expression along the whole path.
 
-        Plain numeric bounds on a state or control become bounds of the NLP variables;
-        anything else becomes a constraint at every mesh and collocation point.
+        Plain numeric bounds on a state or control become bounds of the NLP variables
+        (for a control: at its control points, see ``control_degree``); anything else
+        becomes a constraint at every mesh and collocation point.
         """
         self.path_bounds += self._condition(PathBound, name, expr, None, lower, upper, "path bound")
 
@@ -409,7 +467,9 @@ class OptimalControlProblem:
         return CollocationSolver(self, **options)
 
     def __repr__(self) -> str:
+        controls = "" if self.control.degree == 0 else \
+            f", {'continuous ' if self.control.continuous else ''}controls of degree {self.control.degree}"
         return (f"OptimalControlProblem({self.model.name!r}, {self.intervals} intervals × "
-                f"{self.scheme.points} degree {self.scheme.degree}, decisions "
+                f"{self.scheme.points} degree {self.scheme.degree}{controls}, decisions "
                 f"[{', '.join(self.decisions)}], {len(self.final_conditions)} final conditions)")
 

@@ -4,12 +4,14 @@ A solution carries its solver's verdict (``method``: Ipopt, or Newton for a squa
 problem; ``success``, ``status``, ``message``, iterations, time), the decision
 parameters, the objective, and the trajectory — the same
 :class:`~aerotraj.trajectory.Trajectory` type a simulation returns, sampled at the mesh
-and collocation points and interpolated between them with the collocation polynomials,
-built on first access (:meth:`Solution.values` and :attr:`Solution.final` give signals
-without it).
+and collocation points and interpolated between them with the collocation polynomials
+(states) and the control polynomials (controls: constant or of degree ``k`` on each
+interval, see ``OptimalControlProblem(control_degree=...)``), built on first access
+(:meth:`Solution.values` and :attr:`Solution.final` give signals without it).
 :meth:`Solution.verify` re-simulates the optimum with CVODES from the optimal initial
-state and parameters and reports how far the simulation ends from the final conditions
-(the miss distance, for a target problem) and from the collocation states.
+state and parameters under the same control signal and reports how far the simulation
+ends from the final conditions (the miss distance, for a target problem) and from the
+collocation states.
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ from functools import cached_property
 import numpy as np
 
 from ..trajectory import Trajectory
+from ._resimulation import resimulate
 
 __all__ = ["Solution", "Verification"]
 
@@ -116,10 +119,14 @@ class Solution:
         suffix = f" ({note})" if note else ""
         if not converged:
             inf_pr = stats.get("iterations", {}).get("inf_pr", [math.nan])
+            ctrl = prob.control
+            hint = (f", or control_degree={prob.scheme.degree - 1}: with control_degree equal to the collocation "
+                    f"degree the dynamics do not determine the control polynomials"
+                    if prob.model.nu and ctrl.degree == prob.scheme.degree else "")
             self.message = (f"Ipopt failed: {self.status} after {self.iterations} iterations (constraint "
                             f"violation {inf_pr[-1] if inf_pr else math.nan:.3g}); the solution holds the "
                             f"last iterate. Try a better guess, different bounds on the decision "
-                            f"parameters, or more intervals{suffix}")
+                            f"parameters, or more intervals{hint}{suffix}")
         else:
             solved = (f"Newton (collocation equations, {stats.get('linear_solver')}): converged in "
                       f"{self.iterations} iterations, largest scaled residual {stats.get('residual', math.nan):.1e}"
@@ -152,8 +159,58 @@ class Solution:
 
     @property
     def controls(self) -> dict:
-        """Piecewise-constant controls by name: one value per mesh interval."""
+        """Control values at the control points, by name (see :attr:`control_points`).
+
+        Piecewise-constant controls: one value per mesh interval. Polynomials of degree
+        ``k``: the values at the ``k + 1`` Gauss–Lobatto points of each interval, interval
+        by interval (``N (k + 1)`` values, or ``N k + 1`` for continuous controls, whose
+        neighbouring intervals share the value at their common mesh point).
+        """
         return {n: self._U[i].copy() for i, n in enumerate(self.solver.problem.model.control_names)}
+
+    @property
+    def control_points(self) -> np.ndarray:
+        """Values of the independent variable at the control points (those of :attr:`controls`).
+
+        The interval midpoints for piecewise-constant controls; for discontinuous
+        polynomials an interior mesh point appears twice (the end of one interval and
+        the start of the next).
+        """
+        return self.solver.control_points(self.start, self.end)
+
+    def control_at(self, s) -> dict:
+        """The control polynomials at values ``s`` of the independent variable, by name.
+
+        At an interior mesh point the interval that starts there applies (the controls
+        are right-continuous); at the end of the span, the last interval.
+
+        Parameters
+        ----------
+        s : float or array_like
+            Values inside the span.
+
+        Returns
+        -------
+        dict of str to ndarray
+            One array of ``len(s)`` values per control.
+        """
+        U, _ = self._control_at(s)
+        return {n: U[i] for i, n in enumerate(self.solver.problem.model.control_names)}
+
+    def _interval_of(self, s):
+        """Interval index and local coordinate ``τ ∈ [0, 1]`` of values ``s``."""
+        prob = self.solver.problem
+        mesh = self.mesh
+        s = np.atleast_1d(np.asarray(s, dtype=float))
+        k = np.clip(np.searchsorted(mesh, s, side="right") - 1, 0, prob.intervals - 1)
+        return k, (s - mesh[k]) / np.diff(mesh)[k]
+
+    def _control_at(self, s):
+        """Control-polynomial values at ``s``, shape ``(nu, len(s))``, and the intervals."""
+        prob = self.solver.problem
+        k, tau = self._interval_of(s)
+        blocks = self._U[:, prob.control.columns(prob.intervals)]                # (nu, k+1, N)
+        return np.einsum("nj,ujn->un", prob.control.basis_matrix(tau), blocks[:, :, k]), k
 
     @property
     def mesh(self) -> np.ndarray:
@@ -164,10 +221,7 @@ class Solution:
         """Collocation-polynomial interpolation of the states at values ``s``."""
         prob = self.solver.problem
         d = prob.scheme.degree
-        mesh = self.mesh
-        s = np.atleast_1d(np.asarray(s, dtype=float))
-        k = np.clip(np.searchsorted(mesh, s, side="right") - 1, 0, prob.intervals - 1)
-        tau = (s - mesh[k]) / np.diff(mesh)[k]
+        k, tau = self._interval_of(s)
         basis = prob.scheme.basis_matrix(tau)                                   # (n, d+1)
         blocks = self._Z[:, :-1].reshape(self._Z.shape[0], prob.intervals, d + 1)  # (nx, N, d+1)
         return np.einsum("nj,xnj->xn", basis, blocks[:, k, :]), k
@@ -184,8 +238,7 @@ class Solution:
         keep = np.ones(pts.size, dtype=bool)
         if prob.scheme.tau[-1] == 1.0:                                           # Radau: τ_d = next mesh point
             keep[d:-1:d + 1] = False
-        interval = np.minimum(np.arange(pts.size) // (d + 1), prob.intervals - 1)
-        U = self._U[:, interval]
+        U = solver.controls_at_columns(self._U)
         Y = solver.column_outputs(self.nlp["x"], self._data)
         signals = {n: self._Z[i, keep] for i, n in enumerate(m.state_names)}
         signals.update({n: U[i, keep] for i, n in enumerate(m.control_names)})
@@ -221,7 +274,8 @@ class Solution:
     def trajectory(self) -> Trajectory:
         """States, controls and outputs at the mesh and collocation points.
 
-        ``trajectory.at(s)`` evaluates the states with the collocation polynomials.
+        ``trajectory.at(s)`` evaluates the states with the collocation polynomials and
+        the controls with the control polynomials (outputs are interpolated linearly).
         """
         prob = self.solver.problem
         m, d = prob.model, prob.scheme.degree
@@ -230,15 +284,20 @@ class Solution:
             raise ValueError(f"the solution's span [{self.start}, {self.end}] is empty or reversed "
                              f"({self.message}); no trajectory to show")
         variables = [m.independent, *m.states, *m.controls, *m.outputs]
-        states = m.state_names
+        states, controls = m.state_names, m.control_names
 
         def interpolant(s):
             x, _ = self._state_at(s)
-            return dict(zip(states, x[:, 0]))
+            u, _ = self._control_at(s)
+            return {**dict(zip(states, x[:, 0])), **dict(zip(controls, u[:, 0]))}
 
+        ctrl = prob.control
+        scheme = f"{prob.scheme.points} degree {d}, {prob.intervals} intervals"
+        if ctrl.degree:
+            scheme += f", {'continuous ' if ctrl.continuous else ''}controls of degree {ctrl.degree}"
         meta = {"solver": f"{self.method} (direct collocation)", "status": self.status, "success": self.success,
                 "iterations": self.iterations, "objective": self.objective, "parameters": self.parameters,
-                "scheme": f"{prob.scheme.points} degree {d}, {prob.intervals} intervals"}
+                "scheme": scheme}
         return Trajectory(m.independent.name, grid, {n: v.copy() for n, v in signals.items()},
                           units={v.name: v.unit for v in variables},
                           descriptions={v.name: v.description for v in variables}, meta=meta,
@@ -247,16 +306,17 @@ class Solution:
     def resample(self, points: int = 201) -> Trajectory:
         """The solution on a uniform grid of ``points`` values of the independent variable.
 
-        States come from the collocation polynomials, controls are piecewise constant,
-        outputs are evaluated from them: a smooth curve for plots and tables.
+        States come from the collocation polynomials, controls from the control
+        polynomials (piecewise constant for ``control_degree=0``), outputs are evaluated
+        from them: a smooth curve for plots and tables.
         """
         solver, prob = self.solver, self.solver.problem
         m = prob.model
         if not (isinstance(points, (int, np.integer)) and points >= 2):
             raise ValueError(f"points must be an integer of at least 2, got {points!r}")
         grid = np.linspace(self.start, self.end, int(points))
-        X, k = self._state_at(grid)
-        U = self._U[:, k]
+        X, _ = self._state_at(grid)
+        U, _ = self._control_at(grid)
         Y = solver.outputs_at(X, U, self._theta, grid)
         signals = {n: X[i] for i, n in enumerate(m.state_names)}
         signals.update({n: U[i] for i, n in enumerate(m.control_names)})
@@ -267,6 +327,12 @@ class Solution:
 
     def verify(self, *, rtol: float = 1e-10, atol: float = 1e-10) -> Verification:
         """Re-simulate the optimum with CVODES and measure the defect.
+
+        The simulation uses the solution's control signal, the same piecewise constants
+        or piecewise polynomials, with CVODES stopping at every mesh point, where the
+        controls may jump (polynomials enter through a transformed model whose
+        piecewise-constant inputs are each interval's control values,
+        :mod:`aerotraj.ocp._resimulation`).
 
         Parameters
         ----------
@@ -285,9 +351,13 @@ class Solution:
         prob = self.solver.problem
         m = prob.model
         mesh = self.mesh
-        u = PiecewiseConstant(mesh, self._U.T) if m.nu else None
-        sim = simulate(m, self._Z[:, 0], p=self.model_parameters, u=u, span=(self.start, self.end), grid=mesh,
-                       rtol=rtol, atol=atol)
+        if m.nu and prob.control.degree:
+            sim = resimulate(self.solver.resimulation_model(), m, prob.control, self._Z[:, 0], self.model_parameters,
+                             self._U, mesh, rtol=rtol, atol=atol)
+        else:
+            u = PiecewiseConstant(mesh, self._U.T) if m.nu else None
+            sim = simulate(m, self._Z[:, 0], p=self.model_parameters, u=u, span=(self.start, self.end), grid=mesh,
+                           rtol=rtol, atol=atol)
         sim_mesh = np.array([sim[n] for n in m.state_names])
         ocp_mesh = self._Z[:, ::prob.scheme.degree + 1]
         errors = dict(zip(m.state_names, np.max(np.abs(sim_mesh - ocp_mesh), axis=1).tolist()))

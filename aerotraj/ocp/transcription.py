@@ -1,16 +1,19 @@
 """Direct-collocation transcription of an :class:`OptimalControlProblem` and its Ipopt solver.
 
 The NLP variables are the decision parameters, the states at every mesh and collocation
-point (one column each, ``N (d+1) + 1`` columns) and one control value per interval
-(piecewise-constant controls). The rows of one interval — collocation defects
-``h f(x_r) − Σ_j C[j, r] x_j``, continuity with the next mesh point, path constraints —
-and its quadrature of the integral cost are one CasADi SX Function (its linear part a
-constant matrix), evaluated on all ``N`` intervals at once with ``Function.map``: no
-Python loop over intervals. Its derivatives are taken once on the single interval and
-mapped too (:mod:`aerotraj.ocp.blocks`). The NLP is built once, with the problem data
-(model parameters and :meth:`OptimalControlProblem.data`) as NLP parameters, so a
-re-solve for new data never rebuilds; a second Ipopt instance on the same functions
-does the warm-started re-solves.
+point (one column each, ``N (d+1) + 1`` columns) and the controls at their control
+points (:class:`~aerotraj.ocp.collocation.ControlScheme`: one value per interval for
+piecewise-constant controls, ``k + 1`` per interval — ``k`` with continuity — for
+polynomials of degree ``k``). The rows of one interval — collocation defects
+``h f(x_r, u(τ_r)) − Σ_j C[j, r] x_j`` with the interval's control polynomial evaluated
+at the collocation points (a constant matrix times its control values), continuity with
+the next mesh point, path constraints — and its quadrature of the integral cost are one
+CasADi SX Function (its linear part a constant matrix), evaluated on all ``N`` intervals
+at once with ``Function.map``: no Python loop over intervals. Its derivatives are taken
+once on the single interval and mapped too (:mod:`aerotraj.ocp.blocks`). The NLP is
+built once, with the problem data (model parameters and
+:meth:`OptimalControlProblem.data`) as NLP parameters, so a re-solve for new data never
+rebuilds; a second Ipopt instance on the same functions does the warm-started re-solves.
 
 A square problem (as many equality constraints as variables, no objective — a target
 problem such as the bow elevation) can also be solved by Newton's method on the same
@@ -29,6 +32,7 @@ import casadi as ca
 import numpy as np
 
 from ._buffers import BufferedCall
+from ._resimulation import polynomial_control_model
 from .blocks import Block, assemble_nlp
 from .guess import initial_guess
 from .newton import SquareNewton, square_reason
@@ -110,8 +114,9 @@ class CollocationSolver:
         self.default_solver = self._check_solver(solver)
         self._newton_options = {"tol": float(newton_tol), "linear_solver": linear_solver}
         self.problem = problem
-        m, sch = problem.model, problem.scheme
+        m, sch, ctrl = problem.model, problem.scheme, problem.control
         d, N, nx, nu = sch.degree, problem.intervals, m.nx, m.nu
+        k, ncu = ctrl.degree, ctrl.count(N)
         self.decision_names = tuple(problem.decisions)
         self.data_names = tuple(problem.data_vars)
         P = ca.vertcat(*[dec.symbol for dec in problem.decisions.values()]) if self.decision_names \
@@ -128,13 +133,15 @@ class CollocationSolver:
         pointwise = ca.Function("pointwise", [x, u, s, theta],
                                 [ca.vertcat(*path_exprs) if path_exprs else ca.SX(0, 1),
                                  problem.integral_cost])
-        # one interval
-        Xc, uk = ca.SX.sym("Xc", nx, d + 1), ca.SX.sym("u", nu)
+        # one interval: states at its d+1 points, controls at its k+1 control points
+        Xc, uk = ca.SX.sym("Xc", nx, d + 1), ca.SX.sym("u", nu, k + 1)
         sk, hk = ca.SX.sym("s"), ca.SX.sym("h")
         tau = sch.tau
         s_pts = sk + hk * ca.DM(tau).T
-        rates = hk * m.f.map(d)(Xc[:, 1:], uk, m.p)          # the nonlinear part of the defects
-        path_pts, integrand = pointwise.map(d + 1)(Xc, uk, s_pts, theta)
+        # controls at the d+1 points: the constant itself, or the polynomial through the control points
+        u_pts = uk if k == 0 else ca.mtimes(uk, ca.DM(ctrl.basis_matrix(tau).T))
+        rates = hk * m.f.map(d)(Xc[:, 1:], u_pts if k == 0 else u_pts[:, 1:], m.p)   # nonlinear part of the defects
+        path_pts, integrand = pointwise.map(d + 1)(Xc, u_pts, s_pts, theta)
         quad = hk * ca.mtimes(integrand[:, 1:], ca.DM(sch.B))
         self._path_cols = list(range(d + 1)) if tau[-1] < 1.0 else list(range(d))   # Radau: τ_d = next mesh point
         interval = ca.Function("interval", [Xc, uk, sk, hk, theta], [rates, quad, path_pts[:, self._path_cols]])
@@ -145,11 +152,13 @@ class CollocationSolver:
                 ca.vertcat(*[c.expr - c.offset for c in conds]) if conds else ca.SX(0, 1)])
         terminal = ca.Function("terminal", [x, u, s, theta], [problem.terminal_cost])
         blocks, lbg, ubg = self._blocks(interval, pointwise, terminal)
-        nlp, derivatives = assemble_nlp(blocks, n_dec + nx * ncol + nu * N, D.numel())
+        nlp, derivatives = assemble_nlp(blocks, n_dec + nx * ncol + nu * ncu, D.numel())
         self._lbg, self._ubg = np.concatenate(lbg), np.concatenate(ubg)
         self._lbx, self._ubx = self._variable_bounds(ncol)
         self.n_variables, self.n_constraints = nlp["x"].numel(), self._lbg.size
-        self._shape = (len(self.decision_names), nx, ncol, nu, N)
+        self._shape = (len(self.decision_names), nx, ncol, nu, ncu)
+        self._column_interval = np.minimum(np.arange(ncol) // (d + 1), N - 1)
+        self._column_controls = self._column_control_matrix(ncol) if k else None
         self._guards = m.guard_function.map(ncol) if m.guards else None
         self._theta_to_p = ca.Function("model_p", [theta], [m.p])
         fixed = [(self._plain(c.expr), c) for c in problem.initial_conditions if c.lower == c.upper]
@@ -171,6 +180,7 @@ class CollocationSolver:
         self.square, self.square_reason = reason is None, reason or ""
         self._square_newton = None
         self._column_outputs = None
+        self._resimulation_model = None
         self._zeros_x, self._zeros_g = np.zeros(self.n_variables), np.zeros(self.n_constraints)
         self.last: Solution | None = None
 
@@ -181,26 +191,59 @@ class CollocationSolver:
         return solver
 
     # -- construction helpers ----------------------------------------------------------
+    def _column_control_matrix(self, ncol) -> np.ndarray:
+        """``M``, shape ``(ncu, ncol)``: the controls at the state columns are ``U @ M``.
+
+        A column at a mesh point takes the polynomial of the interval it starts (the last
+        column: the end of the last interval), as the interval blocks do.
+        """
+        prob = self.problem
+        d, N, ctrl = prob.scheme.degree, prob.intervals, prob.control
+        cols = ctrl.columns(N)
+        M = np.zeros((ctrl.count(N), ncol))
+        basis = ctrl.basis_matrix(prob.scheme.tau)                               # (d+1, k+1)
+        for i in range(N):
+            M[cols[:, i], i * (d + 1):(i + 1) * (d + 1)] = basis.T
+        M[cols[:, -1], -1] = ctrl.basis_matrix([1.0])[0]
+        return M
+
+    def controls_at_columns(self, U):
+        """Controls at every state column from the control-point values ``U`` (nu, ncu).
+
+        Parameters
+        ----------
+        U : ndarray or casadi.SX
+            Values at the control points; the result has one column per state column.
+        """
+        if self._column_controls is None:                     # piecewise constant: the interval's value
+            return U[:, self._column_interval.tolist()] if isinstance(U, ca.SX) else U[:, self._column_interval]
+        if isinstance(U, ca.SX):
+            return ca.mtimes(U, ca.DM(ca.sparsify(ca.DM(self._column_controls))))
+        return np.asarray(U) @ self._column_controls
+
     def _blocks(self, interval, pointwise, terminal):
         """The interval and boundary blocks of the NLP with their constraint bounds."""
         prob = self.problem
         m, d, N = prob.model, prob.scheme.degree, prob.intervals
+        k, ncu = prob.control.degree, prob.control.count(N)
         nx, nu, n_dec = m.nx, m.nu, len(self.decision_names)
         ncol = N * (d + 1) + 1
         n_p = len(self.data_names)
         z_index = n_dec + np.arange(nx * ncol).reshape(ncol, nx).T                # (nx, ncol)
-        u_index = n_dec + nx * ncol + np.arange(nu * N).reshape(N, nu).T          # (nu, N)
+        u_index = n_dec + nx * ncol + np.arange(nu * ncu).reshape(ncu, nu).T      # (nu, ncu)
         p_index = np.arange(n_dec)
         Pv, Dv = ca.SX.sym("P", n_dec), ca.SX.sym("D", n_p)
         th = ca.vertcat(Pv, Dv)
         s0, sf = self._span(th)
         sense = prob.sense
 
-        # interval k: v = [states at its d+1 points; state at the next mesh point; control; decisions],
-        # rows = [collocation defects h f(x_r) − Σ_j C[j, r] x_j; continuity x_next − Σ_j D[j] x_j; path]
-        Xc, x_next, uk, c = ca.SX.sym("Xc", nx, d + 1), ca.SX.sym("xn", nx), ca.SX.sym("u", nu), ca.SX.sym("c", 2)
+        # interval i: v = [states at its d+1 points; state at the next mesh point; controls at its k+1
+        # control points; decisions], rows = [collocation defects h f(x_r, u_r) − Σ_j C[j, r] x_j;
+        # continuity x_next − Σ_j D[j] x_j; path]
+        Xc, x_next, c = ca.SX.sym("Xc", nx, d + 1), ca.SX.sym("xn", nx), ca.SX.sym("c", 2)
+        uk = ca.SX.sym("u", nu, k + 1)
         rates, quad, path = interval(Xc, uk, s0 + (sf - s0) * c[0], (sf - s0) * c[1], th)
-        fn = ca.Function("interval_rows", [ca.vertcat(ca.vec(Xc), x_next, uk, Pv), Dv, c],
+        fn = ca.Function("interval_rows", [ca.vertcat(ca.vec(Xc), x_next, ca.vec(uk), Pv), Dv, c],
                          [ca.vertcat(ca.vec(rates), ca.SX.zeros(nx), ca.vec(path)), sense * quad])
         eye = np.eye(nx)
         linear = np.zeros((fn.size1_out(0), fn.size1_in(0)))
@@ -208,8 +251,10 @@ class CollocationSolver:
         linear[nx * d:nx * (d + 1), :nx * (d + 1)] = -np.kron(prob.scheme.D[None, :], eye)
         linear[nx * d:nx * (d + 1), nx * (d + 1):nx * (d + 2)] = eye
         cols = np.arange(N)[None, :] * (d + 1) + np.arange(d + 1)[:, None]       # (d+1, N)
+        ucols = prob.control.columns(N)                                          # (k+1, N)
         index = np.vstack([z_index[:, cols].transpose(1, 0, 2).reshape((d + 1) * nx, N),
-                           z_index[:, (d + 1)::(d + 1)], u_index,
+                           z_index[:, (d + 1)::(d + 1)],
+                           u_index[:, ucols].transpose(1, 0, 2).reshape((k + 1) * nu, N),
                            np.repeat(p_index[:, None], N, axis=1)])
         consts = np.vstack([prob.mesh[:-1], np.diff(prob.mesh)])
         blocks = [Block(fn, index, consts, linear)]
@@ -220,10 +265,12 @@ class CollocationSolver:
         lbg = [np.tile(np.concatenate([np.zeros(per), np.tile(path_lb, npc)]), N)]
         ubg = [np.tile(np.concatenate([np.zeros(per), np.tile(path_ub, npc)]), N)]
 
-        # boundary points: v = [state; control; decisions]
+        # boundary points: v = [state; control; decisions] (the first and the last control point are
+        # the controls at the start and the end of the span: a degree-0 control's own value, or the
+        # polynomial's value at the interval's end)
         x, u = ca.SX.sym("x", nx), ca.SX.sym("u", nu)
         for side, conds, col, ucol, s_b in (("initial", prob.initial_conditions, 0, 0, s0),
-                                            ("final", prob.final_conditions, ncol - 1, N - 1, sf)):
+                                            ("final", prob.final_conditions, ncol - 1, ncu - 1, sf)):
             rows = [self._boundary[side](x, u, s_b, th)]
             lo, hi = [c_.lower for c_ in conds], [c_.upper for c_ in conds]
             objective = ca.SX(0)
@@ -244,18 +291,16 @@ class CollocationSolver:
 
     def _post_function(self, ncol) -> ca.Function:
         """``(w, p) -> (start, end, violations per guard)``: what every Solution needs, in one call."""
-        n_dec, nx, _, nu, N = self._shape
-        d = self.problem.scheme.degree
+        n_dec, nx, _, nu, ncu = self._shape
         w, D = ca.SX.sym("w", self.n_variables), ca.SX.sym("p", len(self.data_names))
         th = ca.vertcat(w[:n_dec], D)
         s0, sf = self._span(th)
         bad = ca.SX(0, 1)
         if self._guards is not None:
             Z = ca.reshape(w[n_dec:n_dec + nx * ncol], nx, ncol)
-            U = ca.reshape(w[n_dec + nx * ncol:], nu, N)
-            cols = np.minimum(np.arange(ncol) // (d + 1), N - 1).tolist()
+            U = ca.reshape(w[n_dec + nx * ncol:], nu, ncu)
             pts = s0 + (sf - s0) * ca.DM(self.points(0.0, 1.0)).T
-            G = self._guards(Z, U[:, cols], self._theta_to_p(th), pts)
+            G = self._guards(Z, self.controls_at_columns(U), self._theta_to_p(th), pts)
             bad = ncol - ca.sum2(G > 0)                         # NaN counts as a violation
         post = ca.Function("solution_post", [w, D], [s0, sf, bad], ["w", "p"], ["start", "end", "bad"])
         return BufferedCall(post)
@@ -267,8 +312,8 @@ class CollocationSolver:
         plain state, control or decision to that variable; other rows have scale 1.
         """
         prob = self.problem
-        n_dec, nx, ncol, nu, N = self._shape
-        d = prob.scheme.degree
+        n_dec, nx, ncol, nu, ncu = self._shape
+        d, N = prob.scheme.degree, prob.intervals
         one = nx + nu + n_dec
         npath = len(self._path_constraints())
         per = np.concatenate([np.tile(np.arange(nx), d), np.arange(nx), np.full(npath * len(self._path_cols), one)])
@@ -282,11 +327,21 @@ class CollocationSolver:
         assert groups.size == self.n_constraints, (groups.size, self.n_constraints)
         w = ca.SX.sym("w", self.n_variables)
         Z = ca.reshape(w[n_dec:n_dec + nx * ncol], nx, ncol)
-        U = ca.reshape(w[n_dec + nx * ncol:], nu, N)
+        U = ca.reshape(w[n_dec + nx * ncol:], nu, ncu)
         mags = [ca.mmax(ca.fabs(Z[i, :])) for i in range(nx)] + [ca.mmax(ca.fabs(U[j, :])) for j in range(nu)]
         mags += [ca.fabs(w[k]) for k in range(n_dec)]
         scales = ca.vertcat(*[ca.fmax(1.0, v) for v in mags], ca.SX(1.0))
         return ca.Function("row_scale", [w], [scales[groups.tolist()]], ["w"], ["s"])
+
+    def resimulation_model(self):
+        """The model :meth:`Solution.verify` simulates polynomial controls with, built on first use.
+
+        See :func:`aerotraj.ocp._resimulation.polynomial_control_model`: kept here so that
+        CVODES is compiled once for every verification of this problem's solutions.
+        """
+        if self._resimulation_model is None:
+            self._resimulation_model = polynomial_control_model(self.problem.model, self.problem.control)
+        return self._resimulation_model
 
     def _newton(self) -> SquareNewton:
         """The Newton solver of the square NLP, created on first use."""
@@ -299,12 +354,15 @@ class CollocationSolver:
     def variable_name(self, i: int) -> str:
         """What NLP variable ``i`` is (``"theta0"``, ``"z_f at point 12 of 37"``, ``"control a in interval 3"``).
 
+        A control of degree ``k ≥ 1`` is named by its control point: ``"control a at
+        control point 4 of 21"``.
+
         Parameters
         ----------
         i : int
             Index into the NLP vector.
         """
-        n_dec, nx, ncol, nu, N = self._shape
+        n_dec, nx, ncol, nu, ncu = self._shape
         m = self.problem.model
         if i < n_dec:
             return self.decision_names[i]
@@ -312,7 +370,9 @@ class CollocationSolver:
             col, state = divmod(i - n_dec, nx)
             return f"{m.state_names[state]} at point {col} of {ncol}"
         k, j = divmod(i - n_dec - nx * ncol, nu)
-        return f"control {m.control_names[j]} in interval {k}"
+        if self.problem.control.degree == 0:
+            return f"control {m.control_names[j]} in interval {k}"
+        return f"control {m.control_names[j]} at control point {k} of {ncu}"
 
     def _plain(self, expr):
         """``("state"|"control"|"decision", index)`` if ``expr`` is one of those symbols."""
@@ -340,7 +400,8 @@ class CollocationSolver:
         lp = np.array([dec.lower for dec in prob.decisions.values()])
         up = np.array([dec.upper for dec in prob.decisions.values()])
         lz, uz = np.full((m.nx, ncol), -np.inf), np.full((m.nx, ncol), np.inf)
-        lu, uu = np.full((m.nu, prob.intervals), -np.inf), np.full((m.nu, prob.intervals), np.inf)
+        ncu = prob.control.count(prob.intervals)
+        lu, uu = np.full((m.nu, ncu), -np.inf), np.full((m.nu, ncu), np.inf)
         for b in prob.path_bounds:
             if not self._is_variable_bound(b):
                 continue
@@ -381,11 +442,14 @@ class CollocationSolver:
         return float(s0), float(sf)
 
     def unpack(self, w: np.ndarray):
-        """Split an NLP vector into decisions, states ``(nx, ncol)`` and controls ``(nu, N)``."""
-        n_dec, nx, ncol, nu, N = self._shape
+        """Split an NLP vector into decisions, states ``(nx, ncol)`` and controls ``(nu, ncu)``.
+
+        ``ncu`` is the number of control points (``N`` for piecewise-constant controls).
+        """
+        n_dec, nx, ncol, nu, ncu = self._shape
         w = np.asarray(w, dtype=float).reshape(-1)
         Z = w[n_dec:n_dec + nx * ncol].reshape(ncol, nx).T
-        U = w[n_dec + nx * ncol:].reshape(N, nu).T
+        U = w[n_dec + nx * ncol:].reshape(ncu, nu).T
         return w[:n_dec], Z, U
 
     def pack(self, decisions, Z, U) -> np.ndarray:
@@ -399,6 +463,24 @@ class CollocationSolver:
         local = (frac[:-1, None] + np.diff(frac)[:, None] * tau[None, :]).ravel()
         return start + (end - start) * np.append(local, 1.0)
 
+    def control_points(self, start: float, end: float) -> np.ndarray:
+        """Values of the independent variable at every control point, shape ``(ncu,)``.
+
+        Piecewise-constant controls: the interval midpoints. Polynomials: the
+        Gauss–Lobatto points of each interval (twice at an interior mesh point unless
+        the controls are continuous).
+
+        Parameters
+        ----------
+        start, end : float
+            The span.
+        """
+        prob = self.problem
+        if prob.control.degree == 0:
+            mesh = start + (end - start) * prob.mesh
+            return 0.5 * (mesh[:-1] + mesh[1:])
+        return start + (end - start) * prob.control.fractions(prob.mesh)
+
     def model_p(self, theta) -> np.ndarray:
         """Model parameter vector from decisions and data ``theta``."""
         return np.asarray(self._theta_to_p(theta)).reshape(-1)
@@ -406,7 +488,8 @@ class CollocationSolver:
     def outputs_at(self, X, U_cols, theta, pts) -> np.ndarray:
         """Model outputs at state columns ``X`` (controls ``U_cols``, points ``pts``), shape ``(ny, n)``."""
         h = self.problem.model.h
-        return np.asarray(h(X, U_cols, self.model_p(theta), np.reshape(pts, (1, -1)))).reshape(h.size1_out(0), -1)
+        pts = np.reshape(pts, (1, -1))
+        return np.asarray(h(X, U_cols, self.model_p(theta), pts)).reshape(h.size1_out(0), pts.shape[1])
 
     def column_outputs(self, w, data) -> np.ndarray:
         """Model outputs at every state column of the NLP vector ``w``, shape ``(ny, ncol)``.
@@ -416,13 +499,13 @@ class CollocationSolver:
         """
         if self._column_outputs is None:
             prob = self.problem
-            m, d = prob.model, prob.scheme.degree
-            n_dec, nx, ncol, nu, N = self._shape
+            m = prob.model
+            n_dec, nx, ncol, nu, ncu = self._shape
             ws, D = ca.SX.sym("w", self.n_variables), ca.SX.sym("p", len(self.data_names))
             th = ca.vertcat(ws[:n_dec], D)
             s0, sf = self._span(th)
             Z = ca.reshape(ws[n_dec:n_dec + nx * ncol], nx, ncol)
-            U = ca.reshape(ws[n_dec + nx * ncol:], nu, N)[:, np.minimum(np.arange(ncol) // (d + 1), N - 1).tolist()]
+            U = self.controls_at_columns(ca.reshape(ws[n_dec + nx * ncol:], nu, ncu))
             pts = s0 + (sf - s0) * ca.DM(self.points(0.0, 1.0)).T
             Y = m.h.map(ncol)(Z, U, self._theta_to_p(th), pts)
             outputs = ca.Function("column_outputs", [ws, D], [ca.densify(Y)], ["w", "p"], ["y"])
@@ -430,14 +513,12 @@ class CollocationSolver:
         return self._column_outputs(w, data)[0]
 
     def violated_guard(self, Z, U, theta, end) -> str | None:
-        """Message of the first model guard violated at a state column, or None."""
+        """Message of the first model guard violated at a state column, or None (``U`` at the control points)."""
         if self._guards is None:
             return None
         prob = self.problem
-        d = prob.scheme.degree
-        cols = np.minimum(np.arange(Z.shape[1]) // (d + 1), prob.intervals - 1)
         s0, _ = self.span_values(theta[:len(self.decision_names)], theta[len(self.decision_names):])
-        vals = np.asarray(self._guards(Z, U[:, cols], self.model_p(theta), self.points(s0, end)))
+        vals = np.asarray(self._guards(Z, self.controls_at_columns(U), self.model_p(theta), self.points(s0, end)))
         for g, row in zip(prob.model.guards, vals):
             bad = np.flatnonzero(~(row > 0))
             if bad.size:
