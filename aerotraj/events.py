@@ -15,14 +15,19 @@ interval. An interval holds an event if ``e`` changes sign the right way, or if 
 stays on its valid side at both ends while ``ė`` shows an extremum in between (the
 signal may touch the value and come back, as ``|cos θ|`` does at θ = 90°). The sampling
 grid is the output grid refined to at least 64 even intervals, and to about one sample
-per two CVODES steps when the integrator needs many steps per interval
-(:mod:`aerotraj.simulate`); a crossing and a return inside one such interval, with no
-extremum visible in the rates at its ends, is not seen.
+per two CVODES steps when the integrator needs many steps per interval; runs with stop
+conditions are sampled chunk by chunk and end in the first chunk holding an event
+(:mod:`aerotraj.simulate`). The test of :func:`candidates` is also compiled into
+simulate's screen, which counts the intervals it would return for every chunk. A
+crossing and a return inside one sampling interval, with no extremum visible in the
+rates at its ends (two crossings, or a touch between two kinks of the rate), is not
+seen.
 
 **Location.** Inside the interval the event is located on the integrator itself, not
 on the samples: :func:`locate` runs a safeguarded Newton iteration on
 ``G(h) = e(x(s_a + h))`` where ``x(s_a + h)`` comes from a CVODES integration from the
-interval start and ``G'(h) = ė`` exactly; an extremum is searched first (Illinois
+interval start and ``G'(h) = ė`` exactly, starting from the zero of the cubic Hermite
+interpolant of ``G`` and ``G'`` at the interval's ends; an extremum is searched first (Illinois
 iteration on the rate) and dismissed when the minimum stays on the valid side. The
 located point is as accurate as the integration, whatever the sampling grid.
 """
@@ -38,7 +43,7 @@ import numpy as np
 
 from .model import Model, ModelInputError
 
-__all__ = ["Stop", "Event", "event_expressions", "candidates", "locate", "EventLocationError"]
+__all__ = ["Stop", "Event", "event_expressions", "signed_pairs", "candidates", "locate", "EventLocationError"]
 
 #: Iteration limit of the root and extremum searches (bisection alone needs ~60 for a double).
 MAX_ITERATIONS = 100
@@ -190,6 +195,29 @@ class Candidate:
     crossing: bool
 
 
+def signed_pairs(directions: Sequence[int]) -> list[tuple[int, int]]:
+    """The ``(event, sign)`` pairs searched: ``sign * e`` must come down from ``> 0`` to zero.
+
+    Parameters
+    ----------
+    directions : sequence of int
+        Firing direction of each event (-1 descending, 0 either, +1 ascending).
+
+    Returns
+    -------
+    list of (int, int)
+        ``(j, +1)`` for an event firing on a descent, ``(j, -1)`` on an ascent, both for
+        either way; in event order.
+
+    Examples
+    --------
+    >>> signed_pairs([-1, 0, 1])
+    [(0, 1), (1, 1), (1, -1), (2, -1)]
+    """
+    return [(j, sign) for j, direction in enumerate(directions)
+            for sign in ((1,) if direction == -1 else (-1,) if direction == 1 else (1, -1))]
+
+
 def candidates(e_left: np.ndarray, e_right: np.ndarray, r_left: np.ndarray, r_right: np.ndarray,
                directions: Sequence[int]) -> list[Candidate]:
     """Intervals where an event may fire, in order along the run.
@@ -210,15 +238,14 @@ def candidates(e_left: np.ndarray, e_right: np.ndarray, r_left: np.ndarray, r_ri
         Sorted by interval; within an interval, crossings before extrema.
     """
     found = []
-    for j, direction in enumerate(directions):
-        for sign in ((1,) if direction == -1 else (-1,) if direction == 1 else (1, -1)):
-            a, b = sign * e_left[j], sign * e_right[j]
-            ra, rb = sign * r_left[j], sign * r_right[j]
-            valid_start = (a > 0) | ((a == 0) & (ra > 0))       # leaving the value counts as valid
-            crossing = valid_start & (b <= 0)
-            extremum = (a > 0) & (b > 0) & (ra < 0) & (rb > 0)
-            found += [Candidate(int(k), j, sign, True) for k in np.flatnonzero(crossing)]
-            found += [Candidate(int(k), j, sign, False) for k in np.flatnonzero(extremum)]
+    for j, sign in signed_pairs(directions):          # the same test is compiled into simulate's screen
+        a, b = sign * e_left[j], sign * e_right[j]
+        ra, rb = sign * r_left[j], sign * r_right[j]
+        valid_start = (a > 0) | ((a == 0) & (ra > 0))       # leaving the value counts as valid
+        crossing = valid_start & (b <= 0)
+        extremum = (a > 0) & (b > 0) & (ra < 0) & (rb > 0)
+        found += [Candidate(int(k), j, sign, True) for k in np.flatnonzero(crossing)]
+        found += [Candidate(int(k), j, sign, False) for k in np.flatnonzero(extremum)]
     return sorted(found, key=lambda c: (c.interval, not c.crossing))
 
 
@@ -274,12 +301,35 @@ def locate(evaluate: Callable[[float], tuple[float, float, object]], length: flo
         hi, g_hi, r_hi, payload = found
     if g_hi == 0.0:
         return hi, payload
-    return _root(evaluate, lo, g_lo, hi, g_hi, tol)
+    return _root(evaluate, lo, g_lo, hi, g_hi, tol, r_lo, r_hi)
 
 
-def _root(evaluate, lo, g_lo, hi, g_hi, tol):
-    """Safeguarded Newton on ``G`` with the bracket ``G(lo) > 0 >= G(hi)``; the last iterate."""
-    h = lo + (hi - lo) * g_lo / (g_lo - g_hi)                      # secant start
+def _hermite_root(lo, g_lo, r_lo, hi, g_hi, r_hi) -> float:
+    """The zero in ``(lo, hi)`` of the cubic through ``G`` and ``G'`` at both ends (``G(lo) > 0 >= G(hi)``),
+    by bisection on the cubic; the secant point if the rates are not finite."""
+    width = hi - lo
+    if not (math.isfinite(r_lo) and math.isfinite(r_hi)):
+        return lo + width * g_lo / (g_lo - g_hi)
+    a, b = 0.0, 1.0
+    for _ in range(40):                             # Hermite basis on t in [0, 1]
+        t = 0.5 * (a + b)
+        t2, t3 = t * t, t * t * t
+        p = (2 * t3 - 3 * t2 + 1) * g_lo + (t3 - 2 * t2 + t) * width * r_lo + (3 * t2 - 2 * t3) * g_hi \
+            + (t3 - t2) * width * r_hi
+        if p > 0:
+            a = t
+        else:
+            b = t
+    return lo + 0.5 * (a + b) * width
+
+
+def _root(evaluate, lo, g_lo, hi, g_hi, tol, r_lo=math.nan, r_hi=math.nan):
+    """Safeguarded Newton on ``G`` with the bracket ``G(lo) > 0 >= G(hi)``; the last iterate. It
+    starts at the zero of the cubic Hermite interpolant when the rates ``r_lo``, ``r_hi`` at the
+    ends are known (the secant point otherwise)."""
+    h = _hermite_root(lo, g_lo, r_lo, hi, g_hi, r_hi)
+    if not lo < h < hi:
+        h = lo + (hi - lo) * g_lo / (g_lo - g_hi)                  # secant start
     g_prev = math.inf
     for _ in range(MAX_ITERATIONS):
         g, r, point = evaluate(h)

@@ -223,6 +223,127 @@ def test_a_touch_between_two_samples_is_found_from_the_rates():
     assert miss.meta["stop"] is None
 
 
+# --------------------------------------------------------------------------- progressive detection
+STEEP = {**ARROW_7_3_4.initial_state(), "theta": math.radians(85.0)}
+
+
+def test_a_long_span_is_integrated_only_up_to_the_chunk_holding_the_stop(capfd):
+    """The steep arrow lands near t = 9.94 s; past landing its model (linear aerodynamics, flying
+    backwards) blows up near 11.6 s. With a span of 100 s the run must end at the landing without
+    integrating into the blow-up: no CVODES failure, nothing printed, the landing as with a tight span."""
+    tight = simulate(ARROW, STEEP, span=11.0, stop=Stop("h", 0.0, -1), rtol=1e-12, atol=1e-12)
+    t_land = tight.final["t"]
+    with pytest.raises(SimulationError):                 # the blow-up is real
+        simulate(ARROW, STEEP, span=t_land + 2.0, grid=2, max_steps=5000)
+    capfd.readouterr()
+    long = simulate(ARROW, STEEP, span=100.0, stop=Stop("h", 0.0, -1), rtol=1e-12, atol=1e-12)
+    assert long.final["t"] == pytest.approx(t_land, abs=1e-10)
+    assert abs(long.final["h"]) <= 1e-8
+    assert long.meta["stats"]["failed_calls"] == 0               # never integrated into the blow-up
+    assert long.meta["stats"]["integrator_calls"] <= 8           # a few chunks
+    out, err = capfd.readouterr()
+    assert out == "" and err == ""
+
+
+def test_a_span_far_longer_than_the_flight_still_ends_at_the_stop(capfd):
+    """One sampling interval (1000 s / 64) holds the launch, the landing and the blow-up: the chunk
+    fails, and the part CVODES reaches is searched for the stop before the run is declared failed."""
+    steeper = {**ARROW_7_3_4.initial_state(), "theta": math.radians(88.0)}
+    tight = simulate(ARROW, steeper, span=20.0, stop=Stop("h", 0.0, -1))
+    capfd.readouterr()
+    long = simulate(ARROW, steeper, span=1000.0, stop=Stop("h", 0.0, -1))
+    assert long.meta["stop"] is not None
+    assert long.final["t"] == pytest.approx(tight.final["t"], abs=1e-8)
+    out, err = capfd.readouterr()
+    assert out == "" and err == ""
+
+
+def test_guard_failures_print_no_casadi_warnings(capfd):
+    """x_f stops increasing in the range-domain model: 1/ẋ_f becomes infinite, CVODES fails; the
+    GuardViolation says so, and CasADi's "daeF failed: Inf detected" warnings stay off the terminal."""
+    ranged = ARROW_7_3_4.model().with_independent("x_f")
+    x0 = {**ARROW_7_3_4.initial_state(), "theta": math.radians(88.0), "t": 0.0}
+    with pytest.raises(GuardViolation, match="x_f must increase monotonically"):
+        simulate(ranged, x0, span=1000.0)
+    out, err = capfd.readouterr()
+    assert out == "" and err == ""
+
+
+def test_progressive_stop_with_piecewise_controls_and_a_stop_late_in_the_span():
+    """Controls that change between the chunks: u̇ = X, x_f = ∫u; stop where x_f = 30 ft."""
+    u = PiecewiseConstant([0.0, 1.0, 2.5, 40.0], {"X": [2.0, -1.0, 0.5]})
+    traj = simulate(PUSHED, PUSH_X0, u=u, span=40.0, grid=9, stop=Stop("x_f", 30.0, +1), rtol=1e-12, atol=1e-12)
+    x_25 = 11.0 + 1.5 * (12.0 + 10.5) / 2     # x_f at t = 2.5 s: 11 ft by t = 1, then 1.5 s at 11.25 ft/s
+    # after 2.5 s: u = 10.5 + 0.5 (t - 2.5), x_f = x_25 + 10.5 τ + τ² / 4 = 30
+    tau = -21.0 + math.sqrt(21.0**2 + 4 * (30.0 - x_25))
+    assert traj.final["t"] == pytest.approx(2.5 + tau, rel=1e-11)
+    assert traj.final["x_f"] == pytest.approx(30.0, rel=1e-12)
+    assert len(traj) == 9 and traj.meta["stop"]["signal"] == "x_f"
+    np.testing.assert_allclose(traj["u"], np.interp(traj["t"], [0.0, 1.0, 2.5, 40.0],
+                                                    [10.0, 12.0, 10.5, 10.5 + 0.5 * 37.5]), rtol=1e-11)
+
+
+def test_fast_dynamics_refine_the_detection_of_a_run_with_stops():
+    """The fifty turns of test_fast_dynamics_refine_the_event_detection, with a stop that never fires:
+    the chunks are sampled finer as CVODES needs many steps, and the gimbal lock is found."""
+    model = euler_model(NoForces(), MASS)
+    x0 = dict(u=V0, v=0.0, w=0.0, p=0.0, q=OMEGA, r=0.0, x_f=0.0, y_f=0.0, z_f=0.0, phi=0.0, theta=0.0, psi=0.0)
+    with pytest.raises(GuardViolation, match="gimbal lock") as info:
+        simulate(model, x0, span=100.0, grid=2, max_steps=5000, stop=Stop("x_f", 1e9, +1))
+    assert info.value.s_reached == pytest.approx((math.pi / 2 - 1e-9) / OMEGA, abs=1e-10)
+
+
+def test_the_compiled_screen_counts_what_candidates_finds():
+    """The interval test of events.candidates, compiled into the screen of simulate, on samples with
+    crossings both ways, touches, values met exactly and a NaN."""
+    from aerotraj.events import candidates
+    from aerotraj.simulate._compiled import system
+
+    stops = (Stop("h", 50.0, -1), Stop("h", 60.0, 0), Stop("x_f", 10.0, +1), Stop("theta", 0.2, 0))
+    sys_ = system(VACUUM, "open", None)
+    post = sys_.post(VACUUM, stops)
+    rng = np.random.default_rng(3)
+    n = 41
+    X = np.vstack([rng.normal(200, 20, n), rng.normal(0, 20, n), rng.normal(0, 0.5, n),
+                   rng.normal(10, 5, n), -rng.normal(55, 8, n), rng.normal(0.2, 0.1, n)])
+    X[4, 5], X[3, 9], X[5, 12] = -50.0, 10.0, 0.2          # exactly on the values
+    X[0, 30] = math.nan
+    values = np.array([s.value for s in stops])
+    fn = post.screen(n, (0, n - 1), False)
+    flags, block, D = (np.asarray(v) for v in fn(X, np.zeros((0, n)), VACUUM.parameter_vector(), np.linspace(0, 4, n),
+                                                 values, np.zeros((0, n - 1))))
+    ne = post.ne
+    found = candidates(D[:ne, :-1], D[:ne, 1:], D[ne:, :-1], D[ne:, 1:], [ev.direction for ev in post.events])
+    assert len(found) > 5 and flags[0, 0] == len(found)
+    np.testing.assert_array_equal(block[:6], X[:, [0, n - 1]])
+
+
+def test_trajectories_are_assembled_as_the_checked_constructor_would():
+    from aerotraj.simulate import _run
+
+    assert _run._DIRECT                                   # the fast path is the one in use
+    traj = simulate(ARROW, ARROW_X0, span=1.0, grid=5, stop=Stop("x_f", 100.0, +1))
+    checked = Trajectory(traj.independent, traj.grid, {n: traj[n] for n in traj.names[1:]}, units=dict(traj.units),
+                         descriptions=dict(traj.descriptions), meta=dict(traj.meta))
+    assert traj.names == checked.names and dict(traj.units) == dict(checked.units)
+    assert dict(traj.descriptions) == dict(checked.descriptions) and dict(traj.meta) == dict(checked.meta)
+    for name in traj.names:
+        np.testing.assert_array_equal(traj[name], checked[name])
+        assert not traj[name].flags.writeable
+    assert traj.final == checked.final and len(traj) == len(checked)
+
+
+def test_chunk_lengths_follow_the_extrapolated_crossing():
+    from aerotraj.simulate._run import _first_zero
+
+    assert _first_zero(1.0, -1.0, 0.0) == pytest.approx(1.0)                         # a straight line
+    assert _first_zero(1.0, 0.0, -2.0) == pytest.approx(1.0)                         # falling from rest
+    assert _first_zero(1.0, 1.0, -2.0) == pytest.approx((1 + math.sqrt(5)) / 2)      # rising, turning back
+    assert _first_zero(1.0, -2.0, 2.0) == pytest.approx(1.0)                         # a touch
+    assert _first_zero(1.0, -1.0, 2.0) == pytest.approx(1.0)                         # bends away: the line
+    assert _first_zero(1.0, 1.0, 2.0) == math.inf
+
+
 # --------------------------------------------------------------------------- controls
 PUSHED = longitudinal_model(Push(), ConstantMass(W=G, Iyy=1.0))     # mass 1 slug: u̇ = X
 PUSH_X0 = dict(u=10.0, w=0.0, q=0.0, x_f=0.0, z_f=0.0, theta=0.0)

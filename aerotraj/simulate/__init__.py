@@ -13,19 +13,35 @@ How a run works:
   compiled integrator serves every span with the same relative output grid; integrators
   are built once per model, control law, grid pattern and options, cached, and called
   through CasADi's zero-copy buffers;
-* one CVODES call integrates the whole grid; piecewise-constant controls enter as the
-  integrator's control input, constant on each interval;
-* stop conditions (:class:`Stop`) and the model's guards are detected on the samples —
-  the output grid refined to at least 64 even intervals, and to about one sample per
-  two CVODES steps when the dynamics are fast — and located on the integrator to its
-  tolerance (:mod:`aerotraj.events`); with ``grid=n`` a stopped run is integrated again
-  so that its ``n`` points span ``[s0, s_stop]``;
-* when CVODES fails, the run is repeated interval by interval: an event before the
-  failure ends the run as usual, otherwise :class:`SimulationError` keeps the part
-  integrated (and a guard CVODES stalled at is reported as a :class:`GuardViolation`);
-* the outputs (airspeed, angle of attack, height, ...) are evaluated on all points in one
-  call; the trajectory's ``at()`` integrates from the sample before, so values between
-  samples are as accurate as the samples.
+* the samples of a run are the output grid refined to at least 64 even intervals (and
+  the break points of piecewise-constant controls, which enter as the integrator's
+  control input, constant on each interval); a *sweep* over them is one CVODES call and
+  one call of a compiled *screen* that evaluates the outputs at the output points and
+  the event functions — stop conditions (:class:`Stop`) and the model's guards — with
+  their rates at every sample, and counts the intervals that may hold an event. A run
+  whose screen counts none costs those two calls and the assembly of its trajectory;
+* without stop conditions the whole span is one sweep (sampled finer, about one sample
+  per two CVODES steps, when the dynamics are fast); with stop conditions the span is
+  swept in chunks — one sampling interval, then four times longer each, but no further
+  than an extrapolation of the event functions says one may fire — and the run ends in
+  the first chunk holding an event: nothing is integrated past the end of that chunk,
+  so a span much longer than the flight costs little, and a model that blows up after
+  the event (an arrow after landing) is not integrated into the blow-up unless one
+  sampling interval (span / 64) already reaches it;
+* an event is located on the integrator to its tolerance (:mod:`aerotraj.events`); with
+  ``grid=n`` a stopped run is integrated again so that its ``n`` points span
+  ``[s0, s_stop]`` (not needed for ``n = 2``);
+* when CVODES fails, the run (or chunk) is repeated interval by interval: an event
+  before the failure ends the run as usual, and the part of the failing interval CVODES
+  reaches is searched for one too; otherwise :class:`SimulationError` keeps the part
+  integrated (and a guard CVODES stalled at is reported as a :class:`GuardViolation`).
+  CasADi's own warnings about such failures (a right-hand side returning inf) are off;
+* the trajectory's ``at()`` integrates from the sample before, so values between samples
+  are as accurate as the samples.
+
+Detection has one blind spot, stated in :func:`simulate`: an event function that crosses
+its value and crosses back within one sampling interval, with no extremum visible in
+its rates at the interval's ends, is not seen.
 
 :func:`simulate_batch` integrates many flights of one model over a common span in
 lockstep (one CVODES run of the stacked states), for dispersion studies;

@@ -6,7 +6,17 @@
 * :class:`System` — the model with its control law, time-scaled to ``τ ∈ [0, 1]``:
   ``dx/dτ = L f(x, u, p, s0 + τ L)``, so one integrator serves every span ``L``;
   integrators per relative output grid and options;
-* :class:`Post` — controls, outputs, event functions and their rates at sample points.
+* :class:`Post` — controls, outputs, event functions and their rates at sample points,
+  and the *screen* of a run: the rows of its trajectory at the output points, the event
+  functions and rates at all its samples, and the count of sampling intervals that may
+  hold an event (the test of :func:`~aerotraj.events.candidates`, compiled), in one call;
+* :class:`Sweep` — a run over one τ grid: one CVODES call and one screen call, cached per
+  model, control law, grid pattern, stop conditions and options.
+
+A sweep is two calls, not one MX Function around the integrator: the step count of the
+CVODES call decides the sampling density and is only at hand from the integrator's own
+buffer, and a CVODES failure inside an MX Function makes CasADi print the failing call's
+inputs on the terminal.
 
 The cache is keyed weakly by the model (models are immutable); a :class:`System` keeps
 the model's symbols, never the model itself.
@@ -19,19 +29,25 @@ import threading
 import weakref
 from collections import OrderedDict
 from dataclasses import dataclass
+from types import MappingProxyType
 
 import casadi as ca
 import numpy as np
 
-from ..events import Stop, event_expressions
+from ..events import Stop, event_expressions, signed_pairs
 from ..model import Model, ModelInputError
 
-__all__ = ["METHODS", "Options", "Buffered", "Names", "System", "Post", "system", "default_parameters"]
+__all__ = ["METHODS", "SCREEN_SAMPLES", "Options", "Buffered", "Names", "System", "Post", "Sweep", "system",
+           "default_parameters"]
 
 #: CVODES linear multistep methods: Adams–Moulton (non-stiff) or BDF (stiff).
 METHODS = ("adams", "bdf")
-#: Compiled functions kept per model and control law (least recently used dropped).
-CACHE_SIZE = 32
+#: Screens of up to this many samples are expanded into one SX function (:meth:`Post.screen`:
+#: fast to evaluate, but built in about 25 µs per sample for the arrow); longer ones stay maps.
+SCREEN_SAMPLES = 256
+#: Compiled functions kept per model and control law (the oldest dropped first): a run with
+#: stop conditions uses one sweep per chunk pattern (:mod:`aerotraj.simulate`).
+CACHE_SIZE = 128
 
 
 @dataclass(frozen=True)
@@ -65,11 +81,29 @@ class Options:
         if self.method not in METHODS:
             raise ModelInputError(f"method must be one of {', '.join(map(repr, METHODS))}, got {self.method!r}")
 
+    @classmethod
+    def of(cls, rtol, atol, max_steps, method) -> "Options":
+        """``Options(rtol, atol, max_steps, method)``, checked once per distinct argument values."""
+        key = (type(rtol), rtol, type(atol), atol, type(max_steps), max_steps, method)
+        try:
+            return _OPTIONS[key]
+        except (KeyError, TypeError):                   # new, or unhashable (then checked and refused)
+            opts = cls(rtol, atol, max_steps, method)
+            if len(_OPTIONS) > 256:
+                _OPTIONS.clear()
+            _OPTIONS[key] = opts
+            return opts
+
     def cvodes(self, **extra) -> dict:
         """Options of ``casadi.integrator(..., "cvodes", ...)``."""
         return {"reltol": self.rtol, "abstol": self.atol, "max_num_steps": int(self.max_steps),
                 "linear_multistep_method": self.method, "quad_err_con": True,
-                "disable_internal_warnings": True, **extra}
+                # a right-hand side returning inf or NaN is a recoverable failure for CVODES, and
+                # the failures of a run are reported by simulate itself: no warnings on the terminal
+                "disable_internal_warnings": True, "show_eval_warnings": False, **extra}
+
+
+_OPTIONS: dict = {}
 
 
 class Buffered:
@@ -87,6 +121,7 @@ class Buffered:
         self._args = [np.zeros(fn.nnz_in(i)) for i in range(fn.n_in())]
         self._res = [np.zeros(fn.nnz_out(i)) for i in range(fn.n_out())]
         self._shapes = [fn.size_out(i) for i in range(fn.n_out())]
+        self._live = [i for i, a in enumerate(self._args) if a.size]
         for i, a in enumerate(self._args):
             self._buf.set_arg(i, memoryview(a))
         for i, r in enumerate(self._res):
@@ -100,11 +135,31 @@ class Buffered:
         are ignored.
         """
         with self._lock:
-            for a, v in zip(self._args, args):
-                if a.size:
-                    a[:] = np.ravel(v, order="F")
+            self._set(args)
             self._eval()
             return self._res[0].reshape(self._shapes[0], order="F").copy()
+
+    def _set(self, args) -> None:
+        for i in self._live:
+            if i < len(args):
+                self._args[i][:] = np.ravel(args[i], order="F")
+
+    def counted(self, *args) -> tuple[np.ndarray, int, int]:
+        """``(first output, steps, rhs evaluations)``: a call of an integrator and its statistics,
+        read under the same lock (no other call in between)."""
+        with self._lock:
+            self._set(args)
+            self._eval()
+            stats = self._buf.stats()
+            return (self._res[0].reshape(self._shapes[0], order="F").copy(), int(stats.get("nsteps", 0)),
+                    int(stats.get("nfevals", 0)))
+
+    def outputs(self, *args) -> tuple:
+        """All outputs for the given leading inputs, as arrays of their shapes (copies)."""
+        with self._lock:
+            self._set(args)
+            self._eval()
+            return tuple(r.reshape(shape, order="F").copy() for r, shape in zip(self._res, self._shapes))
 
     def stats(self) -> dict:
         """Solver statistics of the last call (integrators)."""
@@ -128,6 +183,12 @@ class Names:
         variables = (model.independent, *model.states, *model.controls, *model.outputs)
         self.units = {v.name: v.unit for v in variables}
         self.descriptions = {v.name: v.description for v in variables}
+        #: The signals of a trajectory in order (states, controls, outputs), and all its names.
+        self.signals = self.states + self.controls + self.outputs
+        self.order = (self.independent,) + self.signals
+        #: Read-only views of the units and descriptions, shared by the trajectories of the model.
+        self.units_view = MappingProxyType({n: self.units[n] for n in self.order})
+        self.descriptions_view = MappingProxyType({n: self.descriptions[n] for n in self.order})
 
 
 class System:
@@ -159,11 +220,10 @@ class System:
         self._lock = threading.Lock()
 
     def cached(self, key, build):
-        """``build()`` once per key (least recently used entries dropped)."""
-        with self._lock:
-            if key in self._compiled:
-                self._compiled.move_to_end(key)
-                return self._compiled[key]
+        """``build()`` once per key (the oldest entries dropped beyond ``CACHE_SIZE``)."""
+        value = self._compiled.get(key)                 # a look-up needs no lock
+        if value is not None:
+            return value
         value = build()
         with self._lock:
             self._compiled[key] = value
@@ -175,6 +235,12 @@ class System:
         """CVODES over ``τ ∈ [0, 1]`` with outputs at ``taus``: ``(x0, z0, [p; s0; L], u) -> X``."""
         return self.cached(("integrator", taus, opts), lambda: Buffered(
             ca.integrator("simulate", "cvodes", self.dae, 0.0, list(taus), opts.cvodes())))
+
+    def sweep(self, taus: tuple, out: tuple, opts: Options, post: "Post", with_end: bool, key=None) -> "Sweep":
+        """The :class:`Sweep` over the τ grid ``taus`` with output columns ``out``; ``key``, if
+        given, stands for ``(taus, out)`` in the cache (a cached grid pattern's name)."""
+        key = ("sweep", (taus, out) if key is None else key, opts, post, with_end)
+        return self.cached(key, lambda: Sweep(self, taus, out, opts, post, with_end))
 
     def advance(self, x, u, p, s0, h, opts: Options) -> np.ndarray:
         """The state at ``s0 + h`` from ``x`` at ``s0`` (controls ``u`` held), shape (nx,)."""
@@ -215,23 +281,136 @@ class Post:
         self.events, e, rate, values = event_expressions(model, stops, system.u_act, system.rhs)
         y = ca.densify(ca.substitute(model.y, u, system.u_act))
         self.nu, self.ny, self.ne = system.nu, y.numel(), e.numel()
+        self.values = values.numel()
         self.fn = ca.Function("post", [x, u, p, s, values], [ca.vertcat(system.u_act, y, e, rate)])
+        self._detect = ca.Function("detect", [x, u, p, s, values], [ca.vertcat(e, rate)])
+        self._outputs = ca.Function("outputs", [x, u, p, s], [ca.vertcat(system.u_act, y)])
+        self._guards = [j for j, ev in enumerate(self.events) if ev.kind == "guard"]
+        #: The ``(event, sign)`` pairs of :func:`~aerotraj.events.signed_pairs`.
+        self.pairs = signed_pairs([ev.direction for ev in self.events])
         self._maps: OrderedDict = OrderedDict()
+        self._screens: OrderedDict = OrderedDict()
+        self._lock = threading.Lock()
 
     def __call__(self, X, U, p, S, values) -> np.ndarray:
         """Evaluate at the columns of ``X`` (nx, N) and ``U`` (nu, N), at ``S`` (N,)."""
         n = X.shape[1]
         fn = self._maps.get(n)
         if fn is None:
-            fn = self._maps[n] = Buffered(self.fn.map("post_map", "serial", n, [2, 4], []))
-            while len(self._maps) > CACHE_SIZE:
-                self._maps.popitem(last=False)
+            fn = Buffered(self.fn.map("post_map", "serial", n, [2, 4], []))
+            with self._lock:
+                self._maps[n] = fn
+                while len(self._maps) > CACHE_SIZE:
+                    self._maps.popitem(last=False)
         return fn(X, U, p, S, values)
 
     def split(self, vals):
         """The row blocks ``(u_act, y, e, rate)`` of an evaluation."""
         a, b, c = self.nu, self.nu + self.ny, self.nu + self.ny + self.ne
         return vals[:a], vals[a:b], vals[b:c], vals[c:]
+
+    def screen(self, n: int, out: tuple, with_end: bool) -> ca.Function:
+        """The screen of ``n`` samples with output points ``out`` (cached).
+
+        ``(X (nx, n), U (nu, n), p, S (1, n), stop values, U_end (nu, n - 1)) ->
+        (flags (2, 1), block (nx + nu + ny, len(out)), D (2 ne, n))``: ``block`` the states,
+        controls and outputs at the output points (the rows of a trajectory); ``D`` the
+        event functions over their rates at every sample, with the controls ``U`` acting
+        there; ``flags[0]`` the number of (interval, event) pairs that may hold an event
+        (the test of :func:`~aerotraj.events.candidates`, evaluated in the graph) and
+        ``flags[1]`` the number of guards not positive at the first sample. With
+        ``with_end`` the ends of the intervals are also evaluated with the controls of the
+        interval they end, ``U_end`` (piecewise-constant controls); otherwise that input is
+        ignored. Up to :data:`SCREEN_SAMPLES` samples the function is expanded into one SX
+        function.
+
+        Parameters
+        ----------
+        n : int
+            Number of samples (at least 2).
+        out : tuple of int
+            Columns of the output points.
+        with_end : bool
+            Whether the controls change at the samples.
+        """
+        key = (n, out, with_end)
+        fn = self._screens.get(key)
+        if fn is None:
+            fn = self._build_screen(n, list(out), with_end)
+            with self._lock:
+                self._screens[key] = fn
+                while len(self._screens) > CACHE_SIZE:
+                    self._screens.popitem(last=False)
+        return fn
+
+    def _build_screen(self, n: int, out: list, with_end: bool) -> ca.Function:
+        ne, nx = self.ne, self._detect.size1_in(0)
+        X, U = ca.MX.sym("X", nx, n), ca.MX.sym("U", self.nu, n)
+        P, S = ca.MX.sym("p", self._detect.size1_in(2)), ca.MX.sym("S", 1, n)
+        V, U_end = ca.MX.sym("values", self._detect.size1_in(4)), ca.MX.sym("U_end", self.nu, n - 1)
+        if out:
+            Y = self._outputs.map(len(out))(X[:, out], U[:, out], ca.repmat(P, 1, len(out)), S[:, out])
+        else:
+            Y = ca.MX(self.nu + self.ny, 0)
+        if ne == 0:
+            D, flags = ca.MX(0, n), ca.MX.zeros(2, 1)
+        else:
+            D = self._detect.map(n)(X, U, ca.repmat(P, 1, n), S, ca.repmat(V, 1, n))
+            if with_end:
+                D_end = self._detect.map(n - 1)(X[:, 1:], U_end, ca.repmat(P, 1, n - 1), S[:, 1:],
+                                                ca.repmat(V, 1, n - 1))
+            else:
+                D_end = D[:, 1:]
+            rows, signs = zip(*self.pairs)
+            rows, sign = list(rows), ca.repmat(ca.DM(signs), 1, n - 1)
+            a, ra = sign * D[:ne, :-1][rows, :], sign * D[ne:, :-1][rows, :]
+            b, rb = sign * D_end[:ne, :][rows, :], sign * D_end[ne:, :][rows, :]
+            valid = ca.logic_or(a > 0, ca.logic_and(a == 0, ra > 0))
+            crossing = ca.logic_and(valid, b <= 0)
+            extremum = ca.logic_and(ca.logic_and(a > 0, b > 0), ca.logic_and(ra < 0, rb > 0))
+            count = ca.sum1(ca.sum2(ca.logic_or(crossing, extremum)))
+            bad = ca.sum1(1 - (D[self._guards, 0] > 0)) if self._guards else ca.MX(0)
+            flags = ca.vertcat(count, bad)
+        fn = ca.Function("screen", [X, U, P, S, V, U_end], [flags, ca.vertcat(X[:, out], Y), D])
+        return fn.expand() if n <= SCREEN_SAMPLES else fn
+
+
+class Sweep:
+    """A run over a τ grid in two compiled calls: CVODES, then the :meth:`Post.screen` of its samples.
+
+    The integrator is called through its own buffer, not inside an MX Function: a CVODES
+    failure then raises with its message and prints nothing (inside an MX Function,
+    CasADi would print the failing call's inputs on the terminal), and the statistics of
+    the call (the step count decides the sampling density) are at hand.
+
+    Parameters
+    ----------
+    system : System
+        The compiled model and control law.
+    taus : tuple of float
+        The τ grid, from 0 to 1.
+    out : tuple of int
+        The output columns.
+    opts : Options
+        CVODES settings.
+    post : Post
+        The evaluation of the run's events and outputs.
+    with_end : bool
+        Whether the controls change at the samples (piecewise constant).
+    """
+
+    def __init__(self, system: System, taus: tuple, out: tuple, opts: Options, post: Post, with_end: bool):
+        self.integrator = system.integrator(taus, opts)
+        self.screen = Buffered(post.screen(len(taus), out, with_end))
+
+    def integrate(self, x0, pext, U_in) -> tuple[np.ndarray, int, int]:
+        """``(X (nx, n), steps, rhs evaluations)`` from ``x0`` with ``[p; s0; L]`` and the
+        integrator's controls ``U_in`` (nu, n) (raises RuntimeError when CVODES fails)."""
+        return self.integrator.counted(x0, (), pext, U_in)
+
+    def evaluate(self, X, U, p, S, values, U_end) -> tuple:
+        """``(flags, block, D)`` of the samples (see :meth:`Post.screen`)."""
+        return self.screen.outputs(X, U, p, S, values, U_end)
 
 
 _SYSTEMS: "weakref.WeakKeyDictionary[Model, dict]" = weakref.WeakKeyDictionary()

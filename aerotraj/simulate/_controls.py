@@ -98,6 +98,9 @@ class ControlLaw:
 
     def __init__(self, model: Model, u):
         self.law, self.key, self.breaks, self._table = None, "open", None, None
+        if u is None and model.nu == 0:
+            self._table = np.zeros((0, 1))
+            return
         if isinstance(u, PiecewiseConstant):
             self.breaks, self._table = u.grid, u.matrix(model)
             return
@@ -127,6 +130,8 @@ class ControlLaw:
         """
         if self.law is not None:                        # feedback: the integrator has no control input
             return np.zeros((self.law.numel(), S.size - 1))
+        if self._table.shape[0] == 0:
+            return np.empty((0, S.size - 1))
         if self.breaks is None:
             return np.repeat(self._table, S.size - 1, axis=1)
         if S[0] < self.breaks[0] or S[-1] > self.breaks[-1]:

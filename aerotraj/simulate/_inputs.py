@@ -6,6 +6,7 @@ Every error names the argument of :func:`~aerotraj.simulate.simulate` it is abou
 from __future__ import annotations
 
 import math
+import weakref
 from typing import Mapping
 
 import numpy as np
@@ -18,6 +19,10 @@ __all__ = ["initial_state", "parameters", "span_of"]
 
 def initial_state(model: Model, x0):
     """The state vector and, if ``x0`` names the independent variable, its start value."""
+    if type(x0) is dict:                            # the common case, checked without copies
+        fast = _by_name(model, x0)
+        if fast is not None:
+            return fast
     s0 = None
     if isinstance(x0, Mapping) and model.independent.name in x0:
         x0 = dict(x0)
@@ -26,6 +31,29 @@ def initial_state(model: Model, x0):
         return model.state_vector(x0), s0
     except ModelInputError as err:
         raise ModelInputError(f"x0: {err}") from None
+
+
+_NAMES: "weakref.WeakKeyDictionary[Model, tuple]" = weakref.WeakKeyDictionary()
+
+
+def _by_name(model: Model, x0: dict):
+    """``(state vector, s0 or None)`` from a dict naming every state (and perhaps the independent
+    variable) with finite numbers; None for anything else (the full check then says what is wrong)."""
+    found = _NAMES.get(model)
+    if found is None:
+        found = _NAMES[model] = model.state_names, model.independent.name
+    names, indep = found
+    has_s0 = indep in x0
+    if len(x0) != len(names) + has_s0:
+        return None
+    try:
+        vec = [float(x0[n]) for n in names]
+        s0 = float(x0[indep]) if has_s0 else None
+    except (KeyError, TypeError, ValueError):
+        return None
+    if not (all(map(math.isfinite, vec)) and (s0 is None or math.isfinite(s0))):
+        return None
+    return np.array(vec), s0
 
 
 def parameters(model: Model, p) -> np.ndarray:
@@ -48,6 +76,10 @@ def _number(value, what: str) -> float:
 
 def span_of(model: Model, span, grid, s0_x0):
     """``(s0, s1, points)``: the run and the explicit output points (None for ``grid=n``)."""
+    if type(span) in (float, int) and type(grid) is int and grid >= 2:     # the common case
+        s0, s1 = (0.0 if s0_x0 is None else s0_x0), float(span)
+        if math.isfinite(s1) and s1 > s0:
+            return s0, s1, None
     indep = model.independent
     points = None
     if isinstance(grid, (int, np.integer)) and not isinstance(grid, bool):
