@@ -1,19 +1,28 @@
 """Benchmark: the Example 7.3.4 arrow with aerotraj (CVODES) against scipy's solve_ivp.
 
-(a) One flight to 100 yd (300 ft) at rtol = atol = 1e-10: aerotraj in range (7.3.37, the
-    run ends at 300 ft), aerotraj in time with ``Stop("x_f", 300)``, and scipy's DOP853
-    and LSODA on 7.3.35 written by hand, stopped by an event. Also aerotraj at rtol 1e-12,
-    whose error is below the best scipy method's at 1e-10 (an equal-accuracy pairing).
+(a) One flight to 100 yd (300 ft): aerotraj ``simulate`` in range (7.3.37, the run ends at
+    300 ft) and in time with ``Stop("x_f", 300)``, the bare compiled flow
+    (``flow_function``, final state only: the cost of CVODES itself), and scipy's DOP853
+    and LSODA on 7.3.35 written by hand, stopped by an event, all at rtol = atol = 1e-10;
+    and aerotraj again at the loosest tolerance of the ladder 1e-10, 5e-11, 2e-11, 1e-11,
+    5e-12, 2e-12, 1e-12 whose error is not above that of the most accurate scipy run
+    (the equal-accuracy pairing the target is judged on; CVODES needs a tighter
+    tolerance than DOP853 for the same error).
+(c) One steep flight in time to the ground (θ0 = 85°, ``Stop("h", 0, -1)``) with a span of
+    100 s, ten times the flight: aerotraj integrates chunk by chunk up to the landing
+    (past it, the model blows up), scipy DOP853 stops at its terminal event.
 (b) 10,000 flights with dispersed V0 and θ0: aerotraj ``simulate_batch`` (lockstep CVODES
     in range) and ``flow_function(...).map(n, "thread", 2)`` (each flight with its own
     error control) against a scipy loop (timed on a subset and scaled, as printed).
 
 Errors are against a tight reference: DOP853 at rtol = atol = 1e-13 on the range form
-7.3.38 written by hand. The error of a flight is the largest of the relative errors of
-its six states at 300 ft (u, w, q, t, z_f, θ). Timings are medians of repeated runs;
-ratios are scipy time / aerotraj time, all measured in this run.
+7.3.38 written by hand (for (c): in time, to its ground event). The error of a flight is
+the largest of the relative errors of its six states at 300 ft (u, w, q, t, z_f, θ; for
+(c) u, w, q, x_f, θ and t at landing). Timings are medians of interleaved rounds;
+ratios are scipy time / aerotraj time, all measured in this run, and the targets are
+judged on these numbers at the end.
 
-    .venv/bin/python benchmarks/simulate_arrow.py [--flights 10000] [--subset 200]
+    .venv/bin/python benchmarks/simulate_arrow.py [--flights 10000] [--subset 200] [--repeat 100]
 """
 
 from __future__ import annotations
@@ -104,7 +113,11 @@ def x0_range_states(case):
     return {**state, "t": 0.0}
 
 
+LADDER = (1e-10, 5e-11, 2e-11, 1e-11, 5e-12, 2e-12, 1e-12)
+
+
 def single_flight(repeat):
+    """(a): one flight to 300 ft; returns the rows ``{label: (time, error)}`` and the pairing."""
     case = ARROW_7_3_4
     V0, th0 = case.V0, case.theta0
     ref = reference(V0, th0)
@@ -119,30 +132,87 @@ def single_flight(repeat):
         return lambda: simulate(timed, case.initial_state(), span=5.0, grid=2, stop=Stop("x_f", RANGE, +1),
                                 rtol=tol, atol=tol)
 
-    def final(traj):
-        return [traj.final[n] for n in STATES]
-
-    flow = flow_function(ranged)
     x0_vec = ranged.state_vector(x0_range_states(case))
     p_vec = ranged.parameter_vector()
-    fns = {"aerotraj, range domain (7.3.37)": in_range(1e-10),
-           "aerotraj, time + Stop(x_f = 300)": in_time(1e-10),
-           "aerotraj, range domain, rtol 1e-12": in_range(1e-12),
-           "aerotraj flow_function, final state only": lambda: flow(x0_vec, [], p_vec, 0.0, RANGE)}
-    for method in ("DOP853", "LSODA"):
-        fns[f"scipy {method}, event"] = lambda m=method: scipy_flight(V0, th0, m, 1e-10)
-    times = median_times(fns, repeat, block={k: 10 for k in fns if k.startswith("aerotraj")})
-    rows = [(label, times[label], error(fn() if label.startswith("scipy") else
-                                        np.asarray(fn()).ravel() if "flow_function" in label else final(fn()), ref))
-            for label, fn in fns.items()]
-    scipy_rows = [r for r in rows if r[0].startswith("scipy")]
-    best = min(scipy_rows, key=lambda r: r[1])
+
+    def bare(tol):
+        flow = flow_function(ranged, rtol=tol, atol=tol)
+        return lambda: flow(x0_vec, [], p_vec, 0.0, RANGE)
+
+    def err_of(label, fn):
+        out = fn()
+        if label.startswith("scipy"):
+            return error(out, ref)
+        if "flow_function" in label:
+            return error(np.asarray(out).ravel(), ref)
+        return error([out.final[n] for n in STATES], ref)
+
+    scipy = {f"scipy {m}, event": (lambda m=m: scipy_flight(V0, th0, m, 1e-10)) for m in ("DOP853", "LSODA")}
+    scipy_err = {k: err_of(k, fn) for k, fn in scipy.items()}
+    target_err = min(scipy_err.values())
+    ladder = [(tol, err_of("range", in_range(tol))) for tol in LADDER]
+    matched = next((tol for tol, err in ladder if err <= target_err), LADDER[-1])
+    fns = {"simulate, range domain (7.3.37)": in_range(1e-10),
+           "simulate, time + Stop(x_f = 300)": in_time(1e-10),
+           "flow_function, final state only": bare(1e-10),
+           f"simulate, range domain, rtol {matched:g}": in_range(matched),
+           f"simulate, time + Stop, rtol {matched:g}": in_time(matched),
+           f"flow_function, rtol {matched:g}": bare(matched),
+           **scipy}
+    times = median_times(fns, repeat, block={k: 10 for k in fns if not k.startswith("scipy")})
+    rows = {label: (times[label], scipy_err[label] if label in scipy_err else err_of(label, fn))
+            for label, fn in fns.items()}
+    best = min(scipy, key=lambda k: times[k])
     print(f"(a) one Example 7.3.4 flight to 100 yd, rtol = atol = 1e-10 unless stated "
           f"(medians of {repeat} interleaved rounds: 10 aerotraj runs, 1 scipy run each)")
-    print(f"    {'method':42s} {'time [ms]':>10s} {'error':>10s} {'speed-up vs ' + best[0]:>28s}")
-    for label, t, err in rows:
-        print(f"    {label:42s} {t * 1e3:10.3f} {err:10.1e} {best[1] / t:27.1f}x")
-    return rows, best
+    print("    error of simulate in range against its tolerance: " +
+          ", ".join(f"{tol:g}: {err:.1e}" for tol, err in ladder))
+    print(f"    the loosest with an error not above the most accurate scipy run's ({target_err:.1e}): "
+          f"rtol = atol = {matched:g}")
+    print(f"    {'method':42s} {'time [ms]':>10s} {'error':>10s} {'speed-up vs ' + best:>30s}")
+    for label, (t, err) in rows.items():
+        print(f"    {label:42s} {t * 1e3:10.3f} {err:10.1e} {times[best] / t:29.1f}x")
+    return rows, best, matched
+
+
+def steep_flight(repeat, theta_deg=85.0, span=100.0):
+    """(c): a steep flight in time to the ground over a span ten times the flight."""
+    case = ARROW_7_3_4
+    th0 = math.radians(theta_deg)
+    timed = case.model()
+    x0 = {**case.initial_state(), "theta": th0}
+    y0 = [case.V0, 0.0, 0.0, 0.0, 0.0, th0]
+
+    def ground(t, y):
+        return -y[4]
+
+    ground.terminal, ground.direction = True, -1
+
+    def scipy_landing(tol):
+        sol = solve_ivp(rhs_time, (0.0, span), y0, method="DOP853", rtol=tol, atol=tol, events=ground)
+        y = sol.y_events[0][0]
+        return np.array([y[0], y[1], y[2], y[3], y[5], sol.t_events[0][0]])
+
+    ref = scipy_landing(1e-13)
+
+    def ours():
+        return simulate(timed, x0, span=span, grid=2, stop=Stop("h", 0.0, -1), rtol=1e-10, atol=1e-10)
+
+    fns = {"simulate, time + Stop(h = 0)": ours, "scipy DOP853, ground event": lambda: scipy_landing(1e-10)}
+    times = median_times(fns, max(5, repeat // 5), block={"simulate, time + Stop(h = 0)": 5})
+    traj = ours()
+    errs = {"simulate, time + Stop(h = 0)": error([traj.final[n] for n in ("u", "w", "q", "x_f", "theta", "t")], ref),
+            "scipy DOP853, ground event": error(scipy_landing(1e-10), ref)}
+    stats = traj.meta["stats"]
+    print(f"\n(c) one steep flight (θ0 = {theta_deg:g}°) in time to the ground, span {span:g} s "
+          f"(landing at t = {ref[-1]:.3f} s), rtol = atol = 1e-10")
+    print(f"    {'method':42s} {'time [ms]':>10s} {'error':>10s} {'speed-up':>10s}")
+    for label, t in times.items():
+        print(f"    {label:42s} {t * 1e3:10.3f} {errs[label]:10.1e} {times['scipy DOP853, ground event'] / t:9.1f}x")
+    print(f"    simulate: {stats['integrator_calls']} CVODES calls ({stats['failed_calls']} failed), "
+          f"{stats['steps']} steps, ended by "
+          f"{traj.meta['stop']['name'] if traj.meta['stop'] else 'the end of the span'} at t = {traj.final['t']:.6f} s")
+    return times, errs, traj
 
 
 def dispersed(n, seed=7):
@@ -230,19 +300,36 @@ def main(argv=None):
     parser.add_argument("--subset", type=int, default=200, help="scipy flights timed in (b) (default 200)")
     parser.add_argument("--repeat", type=int, default=100, help="rounds of single flights (default 100)")
     args = parser.parse_args(argv)
-    rows, best = single_flight(args.repeat)
+    rows, best, matched = single_flight(args.repeat)
+    steep_times, steep_errs, steep = steep_flight(args.repeat)
     t_lock, (t_tight, err_tight), best_name, best_t, err_lock, results = batch(args.flights, args.subset, 5)
-    print("\ntargets: single flight >= 10x the best scipy method, batch >= 50x, at equal or better accuracy")
-    same_tol = rows[0]
-    matched = rows[2]
-    print(f"    single, same tolerance : {best[1] / same_tol[1]:.1f}x  (error {same_tol[2]:.1e} vs {best[2]:.1e})")
-    print(f"    single, equal accuracy : {best[1] / matched[1]:.1f}x  (aerotraj rtol 1e-12: error {matched[2]:.1e} "
-          f"vs {best[2]:.1e})")
-    print(f"    single, compiled flow  : {best[1] / rows[3][1]:.1f}x  (flow_function, no trajectory or checks: "
-          f"error {rows[3][2]:.1e})")
-    print(f"    batch, same tolerance  : {best_t / t_lock:.1f}x  (lockstep error {err_lock:.1e} vs "
-          f"{results[best_name][1]:.1e} for scipy {best_name})")
-    print(f"    batch, equal accuracy  : {best_t / t_tight:.1f}x  (lockstep rtol 1e-12: error {err_tight:.1e})")
+
+    def verdict(ok):
+        return "MET" if ok else "NOT MET"
+
+    t_best, e_best = rows[best]
+    same = rows["simulate, range domain (7.3.37)"]
+    eq = rows[f"simulate, range domain, rtol {matched:g}"]
+    eq_time = rows[f"simulate, time + Stop, rtol {matched:g}"]
+    ceiling = rows[f"flow_function, rtol {matched:g}"]
+    print("\ntargets (judged on the numbers above)")
+    met = t_best / eq[0] >= 10 and eq[1] <= e_best
+    print(f"    single flight >= 10x {best} at equal or better accuracy: {verdict(met)} - simulate "
+          f"{t_best / eq[0]:.1f}x at rtol {matched:g} (error {eq[1]:.1e} vs {e_best:.1e})")
+    print(f"        for comparison: CVODES alone at that tolerance (flow_function) {t_best / ceiling[0]:.1f}x; "
+          f"simulate at the same tolerance 1e-10 {t_best / same[0]:.1f}x (error {same[1]:.1e}, "
+          f"{'not ' if same[1] > e_best else ''}as accurate); in time with Stop at rtol {matched:g} "
+          f"{t_best / eq_time[0]:.1f}x (error {eq_time[1]:.1e})")
+    ended = steep.meta["stop"] is not None and steep.meta["stats"]["failed_calls"] == 0
+    ratio = steep_times["scipy DOP853, ground event"] / steep_times["simulate, time + Stop(h = 0)"]
+    print(f"    steep flight, span 10x the flight, ends at the landing without integrating into the blow-up: "
+          f"{verdict(ended)} - {steep.meta['stats']['integrator_calls']} CVODES calls, "
+          f"{steep.meta['stats']['failed_calls']} failed, {ratio:.1f}x DOP853 "
+          f"(error {steep_errs['simulate, time + Stop(h = 0)']:.1e} vs {steep_errs['scipy DOP853, ground event']:.1e})")
+    print(f"    batch >= 50x at equal or better accuracy: "
+          f"{verdict(best_t / t_tight >= 50 and err_tight <= results[best_name][1])} - lockstep rtol 1e-12 "
+          f"{best_t / t_tight:.1f}x (error {err_tight:.1e} vs {results[best_name][1]:.1e} for scipy {best_name}); "
+          f"at the same tolerance {best_t / t_lock:.1f}x (error {err_lock:.1e})")
 
 
 if __name__ == "__main__":
