@@ -25,7 +25,10 @@ import time
 import numpy as np
 
 from aerotraj.models.aircraft import aircraft_model
-from aerotraj.trim import CONDITION_ENTRIES, Level, _default_guess, _problem, trim, trim_sweep
+from aerotraj.trim import Level, trim, trim_sweep
+from aerotraj.trim.conditions import CONDITION_ENTRIES
+from aerotraj.trim.guess import _default_guess
+from aerotraj.trim.problem import _problem
 
 
 def median_times(fns, repeats: int) -> list[float]:

@@ -39,14 +39,12 @@ import numpy as np
 
 from ..aero.aircraft_data import Limits
 from ..model import Model, SingularityError
-# Besides the public names, CONDITION_ENTRIES, ATTITUDE_UNKNOWNS, NEWTON_TOL, RESIDUAL_TOL,
-# _problem and _default_guess stay importable from aerotraj.trim (benchmarks/trim_linearize.py).
-from .conditions import CONDITION_ENTRIES, _CONDITIONS, Climb, Level, Sideslip, TrimError, Turn  # noqa: F401
-from .guess import _default_guess, _initial  # noqa: F401
+from .conditions import _CONDITIONS, Climb, Level, Sideslip, TrimError, Turn
+from .guess import _initial
 from .messages import _describe
 from .nearest import _limited
 from .point import TrimPoint, TrimSweep, _point
-from .problem import ATTITUDE_UNKNOWNS, NEWTON_TOL, RESIDUAL_TOL, _problem, _solved  # noqa: F401
+from .problem import _problem, _solved
 
 __all__ = ["Level", "Climb", "Turn", "Sideslip", "TrimPoint", "TrimSweep", "trim", "trim_sweep",
            "TrimError"]
