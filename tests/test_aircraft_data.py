@@ -65,8 +65,9 @@ def test_limits_section_partial(navion_dict):
 def test_packaged_copy_equals_shared(navion_dict):
     """The package ships a copy of shared/data (the package must not read shared/ at run
     time); while developing beside shared/, the two must agree."""
-    if SHARED_NAVION.is_file():
-        assert json.loads(SHARED_NAVION.read_text(encoding="utf-8")) == navion_dict
+    if not SHARED_NAVION.is_file():
+        pytest.skip(f"no shared/ beside the checkout ({SHARED_NAVION}): nothing to compare the copy with")
+    assert json.loads(SHARED_NAVION.read_text(encoding="utf-8")) == navion_dict
 
 
 def test_load_by_path():
