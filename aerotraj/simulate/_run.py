@@ -484,8 +484,13 @@ class _Run:
         the states and the number of steps (counted in the run's statistics)."""
         self.pext[-2], self.pext[-1] = s0, length
         U_in = np.concatenate([U[:, :1], U], axis=1) if U.shape[0] else ()
+        return self._counted(F.counted, x, (), self.pext, U_in)
+
+    def _counted(self, integrate, *args):
+        """``integrate(*args) -> (X, steps, evaluations)`` with the call counted in the stats;
+        returns ``(X, steps)``; a CVODES failure (RuntimeError) is counted and re-raised."""
         try:
-            X, steps, evaluations = F.counted(x, (), self.pext, U_in)
+            X, steps, evaluations = integrate(*args)
         except RuntimeError:
             self.stats["failed_calls"] += 1
             raise
@@ -532,14 +537,7 @@ class _Run:
         sweep = self.system.sweep(taus, out_key, self.opts, self.post, breaks, key)
         self.pext[-2], self.pext[-1] = S[0], S[-1] - S[0]
         nu = U.shape[0]
-        try:
-            X, steps, evaluations = sweep.integrate(x, self.pext, np.concatenate([U[:, :1], U], axis=1) if nu else ())
-        except RuntimeError:
-            self.stats["failed_calls"] += 1
-            raise
-        self.stats["integrator_calls"] += 1
-        self.stats["steps"] += steps
-        self.stats["rhs_evaluations"] += evaluations
+        X, steps = self._counted(sweep.integrate, x, self.pext, np.concatenate([U[:, :1], U], axis=1) if nu else ())
         if check is not None and check(steps):
             return _Samples(S, X, U, out, steps=steps)
         flags, block, D = sweep.evaluate(X, np.concatenate([U, U[:, -1:]], axis=1) if nu else (), self.p, S,
