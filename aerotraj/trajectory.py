@@ -173,6 +173,23 @@ class Trajectory:
         self._meta = MappingProxyType(dict(meta or {}))
         self._interpolant = interpolant
 
+    @classmethod
+    def _checked(cls, independent, data, units, descriptions, meta, interpolant) -> "Trajectory":
+        """A trajectory from arrays its producer has already checked, without copies.
+
+        For producers inside aerotraj (``simulate``) whose arrays are new, finite, one
+        length and on a strictly monotonic grid: ``data`` maps every name, the
+        independent variable first, to a float array (made read-only here, not copied);
+        ``units`` and ``descriptions`` are read-only mappings of every name.
+        """
+        for values in data.values():
+            values.flags.writeable = False
+        traj = cls.__new__(cls)
+        traj._independent, traj._data, traj._names = independent, data, tuple(data)
+        traj._units, traj._descriptions = units, descriptions
+        traj._meta, traj._interpolant = MappingProxyType(dict(meta)), interpolant
+        return traj
+
     def _labels(self, given, argument):
         """Complete mapping name -> str from the partial mapping `given`."""
         given = dict(given or {})

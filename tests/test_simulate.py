@@ -319,9 +319,6 @@ def test_the_compiled_screen_counts_what_candidates_finds():
 
 
 def test_trajectories_are_assembled_as_the_checked_constructor_would():
-    from aerotraj.simulate import _run
-
-    assert _run._DIRECT                                   # the fast path is the one in use
     traj = simulate(ARROW, ARROW_X0, span=1.0, grid=5, stop=Stop("x_f", 100.0, +1))
     checked = Trajectory(traj.independent, traj.grid, {n: traj[n] for n in traj.names[1:]}, units=dict(traj.units),
                          descriptions=dict(traj.descriptions), meta=dict(traj.meta))

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from types import MappingProxyType
 from typing import Sequence
 
 import numpy as np
@@ -296,42 +295,18 @@ def _first_zero(g: float, rate: float, curve: float) -> float:
 
 
 # --------------------------------------------------------------------------- trajectories
-_FIELDS = ("_independent", "_data", "_names", "_units", "_descriptions", "_meta", "_interpolant")
-
-
-def _direct_construction_works() -> bool:
-    """Whether a :class:`Trajectory` is still made of exactly the fields :func:`_trajectory` fills.
-
-    The arrays of a run are already checked (finite, strictly increasing grid, one length),
-    so its trajectories are assembled without the constructor's copies and checks; should
-    the class change, the checked constructor is used instead.
-    """
-    probe = Trajectory("s", [0.0, 1.0], {"a": [1.0, 2.0]}, units={"s": "m"}, descriptions={"a": "b"},
-                       meta={"k": 1}, interpolant=None)
-    return (tuple(sorted(vars(probe))) == tuple(sorted(_FIELDS)) and isinstance(probe._data, dict)
-            and isinstance(probe._names, tuple) and isinstance(probe._units, MappingProxyType)
-            and isinstance(probe._descriptions, MappingProxyType) and isinstance(probe._meta, MappingProxyType))
-
-
-_DIRECT = _direct_construction_works()
-
-
 def _trajectory(names: Names, grid: np.ndarray, block: np.ndarray, meta: dict, interpolant) -> Trajectory:
     """The trajectory of ``block`` (one row per signal of ``names.signals``) on ``grid``; both
     arrays are new, owned by the trajectory from here on (made read-only, not copied)."""
     increasing = grid.size < 2 or (grid[1] > grid[0] if grid.size == 2 else bool(np.all(grid[1:] > grid[:-1])))
-    if not (_DIRECT and increasing and block.dtype == float and block.flags.c_contiguous):
+    if not (increasing and block.dtype == float and block.flags.c_contiguous):
         return Trajectory(names.independent, grid, dict(zip(names.signals, block)), units=names.units,
                           descriptions=names.descriptions, meta=meta, interpolant=interpolant)
-    grid.flags.writeable = False
     block.flags.writeable = False
     data = {names.independent: grid}
     data.update(zip(names.signals, block))
-    traj = object.__new__(Trajectory)
-    traj.__dict__.update(_independent=names.independent, _data=data, _names=names.order,
-                         _units=names.units_view, _descriptions=names.descriptions_view,
-                         _meta=MappingProxyType(meta), _interpolant=interpolant)
-    return traj
+    return Trajectory._checked(names.independent, data, names.units_view, names.descriptions_view, meta,
+                               interpolant)
 
 
 # --------------------------------------------------------------------------- the run
