@@ -114,14 +114,13 @@ def assemble(name: str, layout: Layout, forces: ForceModel, mass, units: str = "
              ca.atan2(-v_e[2], ca.sqrt(v_e[0] ** 2 + v_e[1] ** 2))),
             *layout.outputs(sym),
         ]
-        # outputs of the force model may contain the placeholders: evaluate them at the solution
-        solved_all = ca.vertcat(*[rates[n] if n in rates else ca.SX(0) for n in ACCELERATIONS])
+        # force-model outputs and guards may contain the placeholders: evaluate them at the solution
         extra = forces.outputs(state)
-        at_solution = ca.vertcat(*[solved_all[i] for i in carried])
-        extra = [(in_unit_system(v, units), ca.substitute(e, placeholders, at_solution)) for v, e in extra]
         guards = [*mass_guards, *layout.guards(sym), *forces.guards(state)]
-        guards = [Guard(g.name, ca.substitute(g.expr, placeholders, at_solution), g.message)
-                  for g in guards]
+        exprs = ca.substitute([ca.SX(e) for _, e in extra] + [ca.SX(g.expr) for g in guards],
+                              [placeholders], [solved])
+        extra = [(in_unit_system(v, units), e) for (v, _), e in zip(extra, exprs)]
+        guards = [Guard(g.name, e, g.message) for g, e in zip(guards, exprs[len(extra):])]
         outputs = [(in_unit_system(v, units), e) for v, e in outputs]
         return rates, outputs + extra, guards
 
