@@ -152,3 +152,10 @@ def test_projectile_constants_need_positive_physical_data():
     with pytest.raises(ValueError, match="S_r"):
         projectile_constants(**{**ARROW_DATA, "S_r": -1.0})
     assert projectile_model(**ARROW_7_3_4.constants).np == 8
+
+
+def test_check_reports_a_violated_guard_without_evaluating():
+    ranged = arrow().with_independent("x_f")
+    ranged.check({"u": 200.0, "w": 0.0, "q": 0.0, "t": 0.0, "z_f": 0.0, "theta": 0.0})
+    with pytest.raises(SingularityError, match="monotonically"):
+        ranged.check({"u": 200.0, "w": 0.0, "q": 0.0, "t": 0.0, "z_f": 0.0, "theta": math.pi})
