@@ -48,7 +48,8 @@ lockstep (one CVODES run of the stacked states), for dispersion studies;
 :class:`BatchEngine` is the fast one: the model's RK4 step compiled to C (cached on disk
 across processes), at a step count chosen for a stated accuracy and checked against
 CVODES on a sample; :func:`flow_function` is the compiled flow ``(x0, u, p, s0, h) -> x(s0 + h)`` as a
-CasADi Function (differentiable, mappable).
+CasADi Function (differentiable, mappable); :func:`cvodes_options` is the one set of CVODES
+options every integration in aerotraj uses (simulate, batches, the OCP re-simulations).
 """
 
 from ..events import Stop
@@ -56,8 +57,9 @@ from ._batch import flow_function, simulate_batch
 from ._controls import PiecewiseConstant
 from ._engine import BatchEngine, EngineCheck
 from ._native import CompilerUnavailable
+from ._options import cvodes_options
 from ._errors import GuardViolation, SimulationError
 from ._run import simulate
 
 __all__ = ["simulate", "simulate_batch", "flow_function", "BatchEngine", "EngineCheck", "Stop",
-           "PiecewiseConstant", "SimulationError", "GuardViolation", "CompilerUnavailable"]
+           "PiecewiseConstant", "SimulationError", "GuardViolation", "CompilerUnavailable", "cvodes_options"]

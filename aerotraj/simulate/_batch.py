@@ -7,7 +7,8 @@ import casadi as ca
 import numpy as np
 
 from ..model import Model, ModelInputError
-from ._compiled import Buffered, Options, system
+from ._compiled import Buffered, system
+from ._options import Options
 from ._errors import GuardViolation, SimulationError, cvodes_flag
 from ._inputs import batch_parameters, batch_states, span_of
 

@@ -1,6 +1,5 @@
 """The compiled parts of a simulation, built once per model and control law and cached.
 
-* :class:`Options` — CVODES tolerances, step limit and method, checked;
 * :class:`Buffered` — a CasADi Function called through its zero-copy buffer (about a
   microsecond of overhead instead of twenty: the Example 7.3.4 flight takes 0.23 ms);
 * :class:`System` — the model with its control law, time-scaled to ``τ ∈ [0, 1]``:
@@ -24,90 +23,28 @@ the model's symbols, never the model itself.
 
 from __future__ import annotations
 
-import math
 import threading
 import weakref
 from collections import OrderedDict
-from dataclasses import dataclass
 from types import MappingProxyType
-from typing import ClassVar
 
 import casadi as ca
 import numpy as np
 
 from ..events import Stop, event_expressions, signed_pairs
-from ..model import Model, ModelInputError
+from ..model import Model
 from ._grid import Patterns
+from ._options import Options
 
-__all__ = ["METHODS", "SCREEN_SAMPLES", "Options", "Buffered", "Names", "System", "Post", "Sweep", "system",
+__all__ = ["SCREEN_SAMPLES", "Buffered", "Names", "System", "Post", "Sweep", "system",
            "default_parameters"]
 
-#: CVODES linear multistep methods: Adams–Moulton (non-stiff) or BDF (stiff).
-METHODS = ("adams", "bdf")
 #: Screens of up to this many samples are expanded into one SX function (:meth:`Post.screen`:
 #: fast to evaluate, but built in about 25 µs per sample for the arrow); longer ones stay maps.
 SCREEN_SAMPLES = 256
 #: Compiled functions kept per model and control law (the oldest dropped first): a run with
 #: stop conditions uses one sweep per chunk pattern (:mod:`aerotraj.simulate`).
 CACHE_SIZE = 128
-
-
-@dataclass(frozen=True)
-class Options:
-    """CVODES settings of a run (hashable: part of the cache keys).
-
-    Parameters
-    ----------
-    rtol, atol : float
-        Relative and absolute tolerances (positive).
-    max_steps : int
-        Maximum steps between two output points.
-    method : {"adams", "bdf"}
-        Linear multistep method.
-    """
-
-    rtol: float
-    atol: float
-    max_steps: int
-    method: str
-    #: Options already checked, by their argument values (:meth:`of`).
-    _checked: ClassVar[dict] = {}
-
-    def __post_init__(self):
-        for name in ("rtol", "atol"):
-            val = getattr(self, name)
-            if not (isinstance(val, (int, float)) and not isinstance(val, bool) and math.isfinite(val) and val > 0):
-                raise ModelInputError(f"{name} must be a positive finite number, got {val!r}")
-            object.__setattr__(self, name, float(val))
-        if not (isinstance(self.max_steps, (int, np.integer)) and not isinstance(self.max_steps, bool)
-                and self.max_steps > 0):
-            raise ModelInputError(f"max_steps must be a positive integer, got {self.max_steps!r}")
-        if self.method not in METHODS:
-            raise ModelInputError(f"method must be one of {', '.join(map(repr, METHODS))}, got {self.method!r}")
-
-    @classmethod
-    def of(cls, rtol, atol, max_steps, method) -> "Options":
-        """``Options(rtol, atol, max_steps, method)``, checked once per distinct argument values."""
-        key = (type(rtol), rtol, type(atol), atol, type(max_steps), max_steps, method)
-        known = cls._checked
-        try:
-            return known[key]
-        except (KeyError, TypeError):                   # new, or unhashable (then checked and refused)
-            opts = cls(rtol, atol, max_steps, method)
-            if len(known) > 256:
-                known.clear()
-            known[key] = opts
-            return opts
-
-    def cvodes(self, **extra) -> dict:
-        """Options of ``casadi.integrator(..., "cvodes", ...)``."""
-        return {"reltol": self.rtol, "abstol": self.atol, "max_num_steps": int(self.max_steps),
-                "linear_multistep_method": self.method, "quad_err_con": True,
-                # a right-hand side returning inf or NaN is a recoverable failure for CVODES, and
-                # the failures of a run are reported by simulate itself: no warnings on the terminal
-                "disable_internal_warnings": True, "show_eval_warnings": False, **extra}
-
-
 
 
 class Buffered:

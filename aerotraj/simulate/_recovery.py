@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._compiled import Options
+from ._options import Options
 from ._errors import GuardViolation, SimulationError, cvodes_flag, hint
 from ._grid import DETECTION_INTERVALS, STEPS_PER_SAMPLE, finer
 from ._samples import Failure, Hit, Samples

@@ -10,7 +10,8 @@ import numpy as np
 from ..events import Stop
 from ..model import Model
 from ..trajectory import Trajectory
-from ._compiled import Buffered, Options, Post, System, system
+from ._compiled import Buffered, Post, System, system
+from ._options import Options
 from ._controls import ControlLaw
 from ._inputs import initial_state, parameters, span_of
 from ._detect import Detection
