@@ -58,7 +58,7 @@ from pathlib import Path
 from typing import Callable, Iterable, Mapping, Sequence
 
 from ..files import write_text
-from ._output import MANIFEST, Interrupts, OutputPathError, RunOutput, check_finite, discard_open, open_output
+from ._output import MANIFEST, PRODUCER, Interrupts, OutputPathError, RunOutput, check_finite, discard_open, open_output
 from ._progress import progress_bar
 
 __all__ = ["Parser", "make_main", "guarded", "add_out_argument", "add_output_arguments", "output_directory",
@@ -405,7 +405,7 @@ def publish(args: argparse.Namespace, record: Mapping, text: str | None, out: Ru
         written = out.commit(record)
         written_paths += out.committed
     else:
-        written = {**record, "files": [], "sha256": {}}
+        written = {**record, "producer": PRODUCER, "files": [], "sha256": {}}
         check_finite(written)
     if as_json:
         print(json.dumps(written, indent=2, allow_nan=False))

@@ -15,7 +15,12 @@ other) and with Ctrl-C deferred:
    beside it are the ones it describes: only a SIGKILL between the renames of step 1
    and step 2 can leave newer files beside an older result.json, and the hashes show it);
 3. removes the files the previous ``result.json`` listed that this run did not write,
-   so the directory never holds two runs' files without saying so.
+   so the directory never holds two runs' files without saying so — but only files that
+   are provably a previous run's own: the previous result.json carries the marker
+   ``"producer": "aerotraj VERSION"`` (:data:`PRODUCER`; a result.json without it is
+   another program's and is never trusted), the name is a plain file name, and the file
+   is a regular file whose SHA-256 is still the one recorded (a file the user edited,
+   replaced or symlinked stays).
 
 A run that stops before :meth:`~RunOutput.commit` (bad input, an exception, Ctrl-C,
 SIGKILL) leaves the directory's earlier files untouched; its staging directory is
@@ -37,12 +42,17 @@ import threading
 from pathlib import Path
 from typing import Mapping
 
+from .. import __version__
 from ..files import FileWriteError, atomic_path, write_text
 
-__all__ = ["RunOutput", "open_output", "check_finite", "discard_open", "MANIFEST", "Interrupts"]
+__all__ = ["RunOutput", "open_output", "check_finite", "discard_open", "MANIFEST", "PRODUCER", "Interrupts"]
 
 #: The result file of a run, written last; its ``"files"`` lists what the run wrote.
 MANIFEST = "result.json"
+#: The ``"producer"`` of every result.json this program writes: how a later run recognises
+#: a previous run of aerotraj (a result.json without it is another program's, never trusted).
+PRODUCER = f"aerotraj {__version__}"
+_PRODUCER_PREFIX = "aerotraj "
 _STAGING = re.compile(r"^\.aerotraj-run-(\d+)-")
 
 try:                                    # POSIX; elsewhere commits are not serialised
@@ -185,12 +195,38 @@ def _locked(directory: Path):
 
 
 def _previous_files(directory: Path) -> list[str]:
-    """The ``"files"`` of the directory's current result.json (none if absent or unreadable)."""
+    """The files a previous run of aerotraj wrote here and that are still exactly as it wrote them.
+
+    A name qualifies only if the directory's result.json carries this program's
+    ``"producer"`` marker, lists the name as a plain file name (no directory part) with a
+    SHA-256 under ``"sha256"``, and the entry is a regular file (not a symlink) whose
+    content still has that hash. Anything else — another program's result.json, a file
+    the user edited or replaced, ``../x`` — is left alone.
+    """
     try:
-        files = json.loads((directory / MANIFEST).read_text(encoding="utf-8")).get("files", [])
-    except (OSError, ValueError, AttributeError):
+        record = json.loads((directory / MANIFEST).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
         return []
-    return [f for f in files if isinstance(f, str) and f == Path(f).name and f not in ("", ".", "..")]
+    if not (isinstance(record, dict) and isinstance(record.get("producer"), str)
+            and record["producer"].startswith(_PRODUCER_PREFIX)):
+        return []
+    files, digests = record.get("files"), record.get("sha256")
+    if not (isinstance(files, list) and isinstance(digests, dict)):
+        return []
+    own = []
+    for name in files:
+        if not (isinstance(name, str) and name == Path(name).name and name not in ("", ".", "..", MANIFEST)
+                and isinstance(digests.get(name), str)):
+            continue
+        path = directory / name
+        if path.is_symlink() or not path.is_file():
+            continue
+        try:
+            if _sha256(path) == digests[name]:
+                own.append(name)
+        except OSError:                 # unreadable: not provably ours, so kept
+            continue
+    return own
 
 
 class RunOutput:
@@ -288,7 +324,7 @@ class RunOutput:
         self.adopt()
         written = None
         if self.manifest:
-            written = {**(record or {}), "files": [*self.names, MANIFEST],
+            written = {**(record or {}), "producer": PRODUCER, "files": [*self.names, MANIFEST],
                        "sha256": {name: _sha256(self.staging / name) for name in self.names}}
             check_finite(written)
             text = json.dumps(written, indent=2, allow_nan=False) + "\n"
