@@ -120,16 +120,18 @@ def test_the_kernel_is_compiled_once_and_reused_by_another_process(tmp_path):
             "BatchEngine(ARROW_7_3_4.model().with_independent('x_f'), 10)")
     subprocess.run([sys.executable, "-c", code], env=env, check=True)
     libs = sorted((tmp_path / "kernels").glob("*.so"))
-    assert len(libs) == 1
+    assert len(libs) == 1 and len(list((tmp_path / "kernels").glob("*.sha256"))) == 1
     stamp = libs[0].stat().st_mtime_ns
     subprocess.run([sys.executable, "-c", code.replace("10)", "77)")], env=env, check=True)
     assert sorted((tmp_path / "kernels").glob("*.so")) == libs and libs[0].stat().st_mtime_ns == stamp
 
 
-def test_an_unwritable_cache_falls_back_to_the_temporary_directory(tmp_path):
+def test_an_unwritable_cache_falls_back_to_a_private_temporary_directory(tmp_path):
     env = {**os.environ, "AEROTRAJ_CACHE": "/proc/aerotraj-cannot-be-here", "TMPDIR": str(tmp_path)}
     code = ("from aerotraj.models import ARROW_7_3_4; from aerotraj.simulate import BatchEngine; "
             "print(BatchEngine(ARROW_7_3_4.model().with_independent('x_f'), 10).run("
             "{'u': 210.0, 'w': 0.0, 'q': 0.0, 't': 0.0, 'z_f': 0.0, 'theta': 0.1}, span=300.0)['h'][0])")
     done = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
-    assert math.isfinite(float(done.stdout)) and list(tmp_path.glob("aerotraj-*/kernels/*.so"))
+    assert math.isfinite(float(done.stdout))
+    assert "is not used" in done.stderr and str(tmp_path / "aerotraj-kernels-") in done.stderr
+    assert not list(tmp_path.glob("aerotraj-*"))          # private to the run, removed at its exit

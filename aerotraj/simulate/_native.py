@@ -4,25 +4,38 @@
 appends a hand-written driver, compiles the file with the system C compiler into a
 shared library and loads it with :mod:`ctypes` (whose calls release the GIL, so threads
 run kernels in parallel). The library's file name holds a SHA-256 hash of the C source,
-the compiler and its flags: a second process (a Dask worker, the next run) finds it and
-loads it in milliseconds; a changed model or driver is a new hash. The library is
-written with :func:`aerotraj.files.atomic_path`, so processes compiling the same kernel
-at once each rename a complete file onto the same name.
+the compiler and its flags, and one of its own content: a second process (a Dask worker,
+the next run) finds it and loads it in milliseconds; a changed model or driver is a new
+hash. Processes compiling the same kernel at once each write a complete file
+(:func:`aerotraj.files.atomic_path`) named by its content, and the index last.
 
-The cache directory is ``$AEROTRAJ_CACHE`` or ``~/.cache/aerotraj`` (a folder in the
-temporary directory if that cannot be written); the compiler is
-``$CC`` or ``gcc``. The flags keep IEEE arithmetic (no ``-ffast-math``, no contraction of
-``a*b + c`` into FMA): the same source gives the same bits on every x86-64 machine.
+The cache directory is ``$AEROTRAJ_CACHE/kernels`` or ``~/.cache/aerotraj/kernels``. Code is
+only ever loaded from a directory this user owns, that is no symlink and that no one else
+may write: the cache is created with mode 0700, and an existing one is checked (owner,
+mode; a looser mode on the user's own directory is tightened to 0700) before anything is
+loaded from it. The full SHA-256 of each library is recorded in an index beside it
+(``NAME-SOURCEHASH.sha256``) when it is built and checked before it is loaded: a
+truncated, empty or replaced library is rebuilt, with a one-line notice on stderr, never
+loaded. If the cache cannot be used (not writable, owned by someone else, a symlink), the
+kernels of this process are compiled into a private temporary directory
+(``tempfile.mkdtemp``: unpredictable, mode 0700, removed at exit), with a one-line notice.
+
+The compiler is ``$CC`` or ``gcc``. The flags keep IEEE arithmetic (no ``-ffast-math``,
+no contraction of ``a*b + c`` into FMA): the same source gives the same bits on every
+x86-64 machine.
 """
 
 from __future__ import annotations
 
+import atexit
 import ctypes
 import functools
 import hashlib
 import os
 import shutil
+import stat
 import subprocess
+import sys
 import tempfile
 import threading
 from pathlib import Path
@@ -69,19 +82,78 @@ def _version(cc: str) -> str:
         return cc
 
 
-def _writable(folder: Path) -> Path:
-    """``folder``, created if missing; if that is impossible (a read-only home), a folder in the
-    system's temporary directory; an error naming both if neither can be written."""
-    fallback = Path(tempfile.gettempdir()) / f"aerotraj-{os.getuid() if hasattr(os, 'getuid') else 'user'}" / "kernels"
-    for candidate in (folder, fallback):
+def _notice(text: str) -> None:
+    print(f"aerotraj: {text}", file=sys.stderr)
+
+
+def _private(folder: Path) -> str | None:
+    """Make ``folder`` (and missing parents) with mode 0700; why it cannot hold code, or None.
+
+    The folder must be a real directory (no symlink) owned by this user; a looser mode than
+    0700 is tightened (the user owns it). The per-library hashes guard what is inside.
+    """
+    try:
+        folder.mkdir(mode=0o700, parents=True, exist_ok=True)
+        info = os.lstat(folder)
+    except OSError as err:
+        return f"cannot create it ({err.strerror or err})"
+    if stat.S_ISLNK(info.st_mode) or not stat.S_ISDIR(info.st_mode):
+        return "it is a symlink or not a directory"
+    if hasattr(os, "getuid") and info.st_uid != os.getuid():
+        return f"it belongs to another user (uid {info.st_uid})"
+    if stat.S_IMODE(info.st_mode) != 0o700:
         try:
-            candidate.mkdir(parents=True, exist_ok=True)
-            if os.access(candidate, os.W_OK):
-                return candidate
-        except OSError:
-            continue
-    raise RuntimeError(f"cannot write the kernel cache in {folder} nor in {fallback}; set AEROTRAJ_CACHE to a "
-                       f"writable directory")
+            os.chmod(folder, 0o700)
+        except OSError as err:
+            return f"cannot make it private ({err.strerror or err})"
+    if not os.access(folder, os.W_OK | os.X_OK):
+        return "it is not writable"
+    return None
+
+
+_PRIVATE_FALLBACK: list = []
+
+
+def _cache_folder() -> Path:
+    """The checked cache (:func:`cache_dir`), or this process's private temporary folder."""
+    folder = cache_dir()
+    reason = _private(folder)
+    if reason is None:
+        return folder
+    if not _PRIVATE_FALLBACK:
+        fallback = Path(tempfile.mkdtemp(prefix="aerotraj-kernels-"))
+        atexit.register(shutil.rmtree, fallback, True)
+        _PRIVATE_FALLBACK.append(fallback)
+        _notice(f"the kernel cache {folder} is not used: {reason}; compiling into {fallback} for this run "
+                f"(set AEROTRAJ_CACHE to a directory of yours)")
+    return _PRIVATE_FALLBACK[0]
+
+
+def _content_hash(path: Path) -> str:
+    digest = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
+def _recorded(index: Path) -> Path | None:
+    """The library an index names, if it is there with the SHA-256 the index records (else None,
+    with a notice when a library was there but damaged or replaced)."""
+    try:
+        recorded = index.read_text(encoding="ascii").strip()
+    except (OSError, UnicodeDecodeError):
+        return None                     # never built here (or the index unreadable): build
+    lib = index.with_name(f"{index.stem}-{recorded[:16]}.so")
+    try:
+        actual = _content_hash(lib)
+    except OSError:
+        actual = None
+    if actual == recorded and len(recorded) == 64:
+        return lib
+    _notice(f"the cached kernel {lib} does not match its recorded SHA-256 (missing, truncated, empty or "
+            f"replaced); rebuilding it")
+    return None
 
 
 def compile_kernel(name: str, functions: list, driver: str) -> ctypes.CDLL:
@@ -114,22 +186,24 @@ def compile_kernel(name: str, functions: list, driver: str) -> ctypes.CDLL:
     source = gen.dump() + "\n" + driver
     cc = _compiler()
     digest = hashlib.sha256("\0".join([source, _version(cc), *FLAGS]).encode()).hexdigest()[:20]
-    folder = cache_dir()
-    lib = folder / f"{name}-{digest}.so"
     with _LOCK:
-        if lib in _LOADED:
-            return _LOADED[lib]
-        if not lib.exists():
-            folder = _writable(folder)
-            lib = folder / lib.name
-            if lib in _LOADED:
-                return _LOADED[lib]
-        if not lib.exists():
+        folder = _cache_folder()
+        index = folder / f"{name}-{digest}.sha256"
+        lib = _recorded(index)
+        if lib is None:
             c_file = write_text(folder / f"{name}-{digest}.c", source)
-            with atomic_path(lib, suffix=".so") as tmp:
-                done = subprocess.run([cc, *FLAGS, str(c_file), "-o", str(tmp), "-lm"], capture_output=True,
+            with tempfile.TemporaryDirectory(dir=folder, prefix=".build-") as build:
+                out = Path(build) / "kernel.so"
+                done = subprocess.run([cc, *FLAGS, str(c_file), "-o", str(out), "-lm"], capture_output=True,
                                       text=True)
                 if done.returncode != 0:
                     raise RuntimeError(f"compiling the kernel {c_file} with {cc} failed:\n{done.stderr[-2000:]}")
-        _LOADED[lib] = ctypes.CDLL(str(lib))
+                built = _content_hash(out)
+                # named by its own content: processes building at once never see each other's half
+                lib = folder / f"{name}-{digest}-{built[:16]}.so"
+                with atomic_path(lib, suffix=".so") as tmp:
+                    shutil.copyfile(out, tmp)
+            write_text(index, built + "\n")
+        if lib not in _LOADED:
+            _LOADED[lib] = ctypes.CDLL(str(lib))
         return _LOADED[lib]
