@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
+from .._checks import count, positive_number
 from ..model import Model, ModelInputError
 from ._errors import GuardViolation, SimulationError
 from ._inputs import batch_parameters, batch_states, span_of
@@ -37,7 +38,11 @@ from ._emit import LANES, PRELUDE, lanes_function
 from ._lift import lift_trigonometry
 from ._native import compile_kernel
 
-__all__ = ["BatchEngine", "EngineCheck"]
+__all__ = ["BatchEngine", "EngineCheck", "STEPS_CAP"]
+
+#: Most RK4 steps over a span: the C kernel counts steps in an ``int``, and far fewer steps
+#: already reach double-precision round-off for any smooth flight (RK4's error falls as h⁴).
+STEPS_CAP = 10_000_000
 
 _DRIVER = """
 #define NX {nx}
@@ -130,13 +135,15 @@ class BatchEngine:
     """
 
     def __init__(self, model: Model, steps: int, *, lift: bool = True):
+        if not isinstance(model, Model):
+            raise ModelInputError(f"BatchEngine: model must be an aerotraj Model (e.g. "
+                                  f"ARROW_7_3_4.model().with_independent('x_f')), got {model!r}")
         if model.nu:
             raise ModelInputError(f"BatchEngine: model {model.name!r} has controls {list(model.control_names)}; "
                                   f"the engine flies models without controls")
-        if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or steps < 1:
-            raise ModelInputError(f"steps must be a positive integer, got {steps!r}")
+        self.steps = count(steps, "steps", ModelInputError, cap=STEPS_CAP,
+                           why="more steps gain nothing in double precision")
         self.model = model
-        self.steps = int(steps)
         self._lib, self.lifted = _kernel(model, lift)
 
     # -- construction at a stated accuracy -------------------------------------------------
@@ -168,8 +175,10 @@ class BatchEngine:
         SimulationError
             No step count up to ``max_steps`` meets the tolerance.
         """
+        tolerance = _tolerances(tolerance)
+        steps = count(start, "start", ModelInputError, cap=STEPS_CAP)
+        max_steps = count(max_steps, "max_steps", ModelInputError, low=steps, cap=STEPS_CAP)
         ref = _reference(model, x0, p, span)
-        steps = int(start)
         while steps <= max_steps:
             engine = cls(model, steps, lift=lift)
             worst = float(np.max(engine._errors(x0, p, span, ref, tolerance) / np.array(list(tolerance.values()))))
@@ -274,6 +283,8 @@ class BatchEngine:
         -------
         EngineCheck
         """
+        tolerance = _tolerances(tolerance)
+        samples = count(samples, "samples", ModelInputError)
         X0, s0x = batch_states(self.model, x0)
         n = X0.shape[1]
         P = batch_parameters(self.model, p, n)
@@ -302,6 +313,14 @@ class BatchEngine:
             raise ModelInputError(f"tolerance: {unknown[0]!r} is not a state or output of model "
                                   f"{self.model.name!r}")
         return np.array([float(np.max(np.abs(np.asarray(got[k]) - ref[k]))) for k in tolerance])
+
+
+def _tolerances(tolerance) -> dict:
+    """``tolerance`` checked: a non-empty mapping of names to positive finite numbers."""
+    if not isinstance(tolerance, dict) or not tolerance:
+        raise ModelInputError(f"tolerance must be a non-empty dict of final-state names to the largest error "
+                              f"allowed (e.g. {{'h': 1e-4}}), got {tolerance!r}")
+    return {k: positive_number(v, f"tolerance[{k!r}]", ModelInputError) for k, v in tolerance.items()}
 
 
 def _ptr(a: np.ndarray):
