@@ -10,6 +10,7 @@ picklable (module-level functions and plain data) to travel to other processes.
 
 from __future__ import annotations
 
+import threading
 from typing import Callable, Sequence
 
 __all__ = ["map_chunks", "DistributedUnavailable"]
@@ -29,14 +30,48 @@ def _client(workers, scheduler):
         raise DistributedUnavailable(f"{what} needs Dask distributed, which is not installed: {INSTALL} "
                                      f"(or run without workers, in this process)") from None
     if scheduler is not None:
-        try:
-            return Client(scheduler, timeout="10s"), None
-        except (OSError, TimeoutError) as err:
-            raise ConnectionError(f"cannot reach the Dask scheduler at {scheduler!r} ({err}); check the "
-                                  f"address (tcp://HOST:PORT) and that the scheduler runs") from None
+        return _connect(Client, scheduler), None
     cluster = LocalCluster(n_workers=int(workers), threads_per_worker=1, processes=True,
                            dashboard_address=None, silence_logs=40)
     return Client(cluster), cluster
+
+
+#: Seconds a scheduler address may take to answer as a Dask scheduler (Dask's own connect
+#: timeout does not cover a server that accepts the connection and then says nothing).
+CONNECT_SECONDS = 20.0
+
+
+def _connect(Client, scheduler: str):
+    """``Client(scheduler)``, or ConnectionError saying why the address is not a usable scheduler.
+
+    The attempt runs in a daemon thread under :data:`CONNECT_SECONDS`: a server of another
+    protocol either never answers (the attempt would hang) or answers bytes Dask reads as a
+    frame length (a MemoryError of exbibytes); both are reported as "not a Dask scheduler".
+    """
+    box: dict = {}
+
+    def attempt():
+        try:
+            box["client"] = Client(scheduler, timeout="10s")
+        except BaseException as err:        # reported below, in the caller's thread
+            box["error"] = err
+
+    thread = threading.Thread(target=attempt, name="aerotraj-dask-connect", daemon=True)
+    thread.start()
+    thread.join(CONNECT_SECONDS)
+    hint = "check the address (tcp://HOST:PORT of the Dask scheduler) and that the scheduler runs"
+    if thread.is_alive():
+        raise ConnectionError(f"the address {scheduler!r} did not answer as a Dask scheduler within "
+                              f"{CONNECT_SECONDS:g} s; {hint}")
+    err = box.get("error")
+    if err is None:
+        return box["client"]
+    if isinstance(err, (OSError, TimeoutError)):
+        raise ConnectionError(f"cannot reach the Dask scheduler at {scheduler!r} ({err}); {hint}") from None
+    if isinstance(err, Exception):
+        raise ConnectionError(f"the address {scheduler!r} answered, but not as a Dask scheduler "
+                              f"({type(err).__name__}); {hint}") from None
+    raise err
 
 
 def map_chunks(fn: Callable, chunks: Sequence, *, workers: int | None = None, scheduler: str | None = None,

@@ -64,7 +64,7 @@ from ._progress import progress_bar
 __all__ = ["Parser", "make_main", "guarded", "add_out_argument", "add_output_arguments", "output_directory",
            "write_result", "format_table", "reports_errors", "positive_float", "finite_float", "count",
            "publish", "open_output", "RunOutput", "progress_bar", "UsageError", "EXIT", "add_cluster_arguments",
-           "check_cluster", "MAX_WORKERS"]
+           "check_cluster", "MAX_WORKERS", "usable_cores"]
 
 #: Most local Dask workers ``--workers`` starts.
 MAX_WORKERS = 256
@@ -284,6 +284,15 @@ def add_cluster_arguments(parser: argparse.ArgumentParser, what: str) -> None:
                        help=f"run {what} on a Dask LocalCluster of N worker processes (1 to {MAX_WORKERS})")
     where.add_argument("--scheduler", default=None, metavar="ADDRESS",
                        help=f"run {what} on an existing Dask cluster (tcp://HOST:PORT)")
+    parser.add_argument("--force-workers", action="store_true",
+                        help="allow --workers above the number of cores of this machine")
+
+
+def usable_cores() -> int:
+    """The cores this process may run on (its CPU affinity where the system tells it)."""
+    if hasattr(os, "sched_getaffinity"):
+        return max(1, len(os.sched_getaffinity(0)))
+    return max(1, os.cpu_count() or 1)
 
 
 def check_cluster(args: argparse.Namespace) -> None:
@@ -297,10 +306,17 @@ def check_cluster(args: argparse.Namespace) -> None:
     Raises
     ------
     UsageError
-        Dask distributed is not installed (the message gives the install command).
+        Dask distributed is not installed (the message gives the install command), or
+        ``--workers`` asks for more worker processes than the machine has cores (each one
+        a process of about 80 MB competing for them) without ``--force-workers``.
     """
     if args.workers is None and args.scheduler is None:
         return
+    cores = usable_cores()
+    if args.workers is not None and args.workers > cores and not getattr(args, "force_workers", False):
+        raise UsageError(f"argument --workers: {args.workers} workers on a machine with {cores} "
+                         f"core{'s' if cores > 1 else ''}; give at most {cores}, or add --force-workers to start "
+                         f"more")
     import importlib.util
 
     if importlib.util.find_spec("distributed") is None:

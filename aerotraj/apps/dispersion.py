@@ -60,7 +60,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--range", type=positive_float, default=100.0, metavar="YD",
                         help="downrange distance of the target [yd] (default 100)")
     add_launch_arguments(parser)
-    parser.add_argument("--samples", type=count(1, MAX_SAMPLES, "samples"), default=10_000, metavar="N",
+    parser.add_argument("--samples", type=count(2, MAX_SAMPLES, "samples"), default=10_000, metavar="N",
                         help=f"Monte Carlo samples (default 10000, at most {MAX_SAMPLES})")
     parser.add_argument("--speed-sd", type=_spread, default=3.0, metavar="FT/S",
                         help="standard deviation of the launch speed [ft/s] (default 3)")
@@ -177,7 +177,7 @@ def run(args: argparse.Namespace) -> int:
     try:
         result = study.run(workers=args.workers, scheduler=args.scheduler,
                            progress=progress_bar("dispersion", quiet=args.quiet))
-    except DistributedUnavailable as err:
+    except (DistributedUnavailable, ConnectionError) as err:       # no Dask, or no scheduler there
         raise UsageError(str(err)) from None
     linear = study.linear()
     record = result_json(args, study, result, linear)

@@ -30,12 +30,16 @@ from ..aero.aircraft_data import load_aircraft
 from ..envelope import flight_envelope
 from ..envelope.plot import plot_envelope, plot_modes
 from ..parallel import DistributedUnavailable
-from ._common import add_cluster_arguments, add_output_arguments, check_cluster, finite_float, format_table, \
-    open_output, positive_float, progress_bar, publish, reports_errors
+from ._common import UsageError, add_cluster_arguments, add_output_arguments, check_cluster, finite_float, \
+    format_table, open_output, positive_float, progress_bar, publish, reports_errors
 
 __all__ = ["add_arguments", "run"]
 
 PROG = "aerotraj envelope"
+#: Most grid points (altitudes × speeds) a run trims: the cap bounds its time and memory.
+MAX_GRID = 10_000
+#: The default grid: altitudes from sea level up, speeds around the file's reference speed.
+DEFAULT_ALTITUDES, DEFAULT_SPEEDS = 9, 12
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -48,7 +52,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """
     parser.add_argument("aircraft", metavar="AIRCRAFT", help="aircraft data file (JSON) or built-in name, e.g. navion")
     parser.add_argument("--altitudes", type=finite_float, nargs="+", metavar="H",
-                        help="altitudes in ft (English) or m (SI); default 0 to 20000 ft (6000 m) in 9 steps")
+                        help="altitudes in ft (English) or m (SI); default 0 to 20000 ft (6000 m) in 9 steps "
+                             "(at most 10000 grid points in all)")
     parser.add_argument("--speeds", type=positive_float, nargs="+", metavar="V",
                         help="airspeeds in ft/s or m/s; default 0.4 to 1.5 times the file's reference "
                              "speed in 12 steps")
@@ -65,12 +70,16 @@ def run(args: argparse.Namespace) -> int:
     args : argparse.Namespace
         The parsed options.
     """
+    grid = len(args.altitudes or range(DEFAULT_ALTITUDES)) * len(args.speeds or range(DEFAULT_SPEEDS))
+    if grid > MAX_GRID:
+        raise UsageError(f"--altitudes × --speeds: {grid} grid points: give at most {MAX_GRID} (the cap bounds "
+                         f"the time and memory of a run)")
     check_cluster(args)
     out = open_output(args.out)
     data = load_aircraft(args.aircraft)
     top = 6000.0 if data.units == "si" else 20000.0
-    altitudes = args.altitudes if args.altitudes is not None else np.linspace(0.0, top, 9)
-    speeds = args.speeds if args.speeds is not None else np.linspace(0.4, 1.5, 12) * data.V
+    altitudes = args.altitudes if args.altitudes is not None else np.linspace(0.0, top, DEFAULT_ALTITUDES)
+    speeds = args.speeds if args.speeds is not None else np.linspace(0.4, 1.5, DEFAULT_SPEEDS) * data.V
     try:
         env = flight_envelope(data, altitudes, speeds, workers=args.workers, scheduler=args.scheduler,
                               progress=progress_bar("altitudes", quiet=args.quiet))

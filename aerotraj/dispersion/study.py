@@ -33,7 +33,7 @@ import casadi as ca
 import numpy as np
 
 from ..parallel import map_chunks
-from ..simulate import BatchEngine, EngineCheck, flow_function
+from ..simulate import BatchEngine, EngineCheck, GuardViolation, flow_function
 from .distributions import Distribution, draw
 from .launches import VARIABLES, DispersionError, Launch
 from .statistics import ellipse, hit_fraction, summary
@@ -201,7 +201,7 @@ class Dispersion:
         Deviation of each dispersed variable from its nominal value (names from
         :data:`VARIABLES` the launch's model has; units in :data:`UNITS`).
     samples : int
-        Number of samples (positive).
+        Number of samples (at least 2: the statistics need a spread).
     seed : int
         Seed of the random streams (non-negative).
     tolerance : float
@@ -221,9 +221,10 @@ class Dispersion:
                                       f"{', '.join(launch.variables)}")
             if not isinstance(dist, Distribution):
                 raise DispersionError(f"dispersions[{name!r}]: give a Normal, Uniform or Samples, got {dist!r}")
-        for what, val, low in (("samples", samples, 1), ("seed", seed, 0), ("chunk", chunk, 1)):
+        for what, val, low, why in (("samples", samples, 2, " (the statistics need a spread)"), ("seed", seed, 0, ""),
+                                    ("chunk", chunk, 1, "")):
             if isinstance(val, bool) or not isinstance(val, (int, np.integer)) or val < low:
-                raise DispersionError(f"{what} must be an integer ≥ {low}, got {val!r}")
+                raise DispersionError(f"{what} must be an integer ≥ {low}{why}, got {val!r}")
         if not (math.isfinite(tolerance) and tolerance > 0):
             raise DispersionError(f"tolerance must be a positive distance [ft], got {tolerance}")
         self.launch = launch
@@ -283,16 +284,30 @@ class Dispersion:
         GuardViolation
             A sample leaves the model's domain (a near-vertical or stalled flight).
         """
-        steps = self.engine().steps if steps is None else steps
         if threads is None and workers is not None:
             threads = 1
-        tasks = [_Task(self.launch, self.dispersions, self.seed, a, min(a + self.chunk, self.samples), steps, threads)
-                 for a in range(0, self.samples, self.chunk)]
-        parts = map_chunks(_fly, tasks, workers=workers, scheduler=scheduler, progress=progress)
-        impacts = {k: np.concatenate([p["impacts"][k] for p in parts]) for k in RESULTS}
-        deviations = {k: np.concatenate([p["deviations"][k] for p in parts]) for k in self.dispersions}
-        check = self._check(steps, impacts)
+        try:
+            steps = self.engine().steps if steps is None else steps
+            tasks = [_Task(self.launch, self.dispersions, self.seed, a, min(a + self.chunk, self.samples), steps,
+                           threads) for a in range(0, self.samples, self.chunk)]
+            parts = map_chunks(_fly, tasks, workers=workers, scheduler=scheduler, progress=progress)
+            impacts = {k: np.concatenate([p["impacts"][k] for p in parts]) for k in RESULTS}
+            deviations = {k: np.concatenate([p["deviations"][k] for p in parts]) for k in self.dispersions}
+            check = self._check(steps, impacts)
+        except GuardViolation as err:
+            raise self._in_flight_terms(err) from None
         return DispersionResult(self.launch, self.seed, self.samples, impacts, deviations, steps, check)
+
+    def _in_flight_terms(self, err: GuardViolation) -> GuardViolation:
+        """A sample that leaves the range-domain model, said as what happened to the arrow."""
+        if not err.guard.startswith("monotonic_"):
+            return err
+        where = "" if err.s_reached is None else f" (it stopped advancing at {err.s_reached:.4g} ft)"
+        spreads = ", ".join(self.dispersions) or "none"
+        return GuardViolation(f"a sample does not reach the target plane at {self.launch.range:g} ft: its arrow "
+                              f"flies backwards or stops advancing towards the target{where}; the spreads are "
+                              f"too wide for this flight (dispersed: {spreads}); give smaller spreads",
+                              err.trajectory, err.s_reached, err.guard)
 
     def _check(self, steps: int, impacts: dict) -> EngineCheck:
         h = impacts["height"]
