@@ -155,3 +155,23 @@ def test_a_file_is_flushed_to_disk_before_it_is_renamed_into_place(tmp_path, mon
     renamed = [path for kind, path in calls if kind == "replace"]
     assert len(renamed) == 1
     assert calls.index(("fsync", renamed[0])) < calls.index(("replace", renamed[0]))
+
+
+# --- the envelope's V_max of a file without thrust data ------------------------------------------
+def test_without_thrust_data_the_greatest_speed_is_reported_as_not_found():
+    """The search's probe speed (4 V_ref) trims — so no greatest trim speed was found below
+    it; the boundary says so instead of presenting the probe speed "set by none"."""
+    from aerotraj.aero.aircraft_data import AircraftData
+    from aerotraj.envelope import envelope_boundary
+    from aerotraj.models.aircraft import aircraft_model
+    from aerotraj.trim import Level, trim
+
+    raw = json.loads((ROOT / "aerotraj" / "data" / "navion.json").read_text())
+    del raw["performance"]["thrust_available"]
+    model = aircraft_model(AircraftData.from_dict(raw, origin="no-thrust.json"), density="atmosphere")
+    probe = 4.0 * model.data.V
+    assert trim(model, Level(probe, 0.0)).success                   # the probe itself trims
+    b = envelope_boundary(model, [0.0])
+    assert math.isnan(b.V_max[0])
+    assert b.max_limit[0] == f"no limit up to {probe:.4g}"
+    assert b.to_dict()["V_max"] == [None]

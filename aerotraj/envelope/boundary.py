@@ -32,14 +32,19 @@ LIMIT_KINDS = {"alpha_max": "stall", "T_max": "thrust", "de_max": "elevator", "a
 SLOW, FAST = 0.2, 4.0
 
 
-def _edge(model: Model, V: float, h: float):
-    """(speed, limit kind) nearest to V that trims at h; (nan, "no trim") if none does."""
+def _edge(model: Model, V: float, h: float, towards: str):
+    """(speed, limit kind) nearest to the probe speed V that trims at h.
+
+    (nan, "no trim") if none does; (nan, "no limit up to V") (or "down to") if V itself
+    trims: no boundary was found between the reference speed and the probe, and the probe
+    speed is not presented as one.
+    """
     point = trim(model, Level(V, h))
     if point.status == "limited":
         names = point.limiting
         return point.achievable.V, ",".join(LIMIT_KINDS.get(n, n) for n in names) or "limit"
     if point.success:
-        return V, "none"
+        return math.nan, f"no limit {towards} {V:.4g}"
     return math.nan, "no trim"
 
 
@@ -53,10 +58,12 @@ class Boundary:
         Altitudes [ft or m].
     V_min, V_max : numpy.ndarray
         Least and greatest trim speeds at each altitude [ft/s or m/s]; NaN above the
-        ceiling.
+        ceiling, and NaN where no limit was found within the search (0.2 to 4 times the
+        reference speed: a file without thrust data has no greatest trim speed).
     min_limit, max_limit : tuple of str
         What sets each: ``"stall"`` (α_max), ``"thrust"`` (the thrust available),
-        ``"elevator"`` (δe limit), ``"no trim"`` (above the ceiling), ...
+        ``"elevator"`` (δe limit), ``"no trim"`` (above the ceiling), ``"no limit up to
+        704"`` (the search's probe speed trims), ...
     ceiling : float
         Altitude above which no speed trims [ft or m]; NaN when none was found below
         the highest altitude searched (no thrust data, or beyond the atmosphere model).
@@ -146,8 +153,8 @@ def envelope_boundary(model: Model, altitudes, *, ceiling_tol: float = 1.0, h_to
                          "change with altitude): aircraft_model(data, density='atmosphere')")
     altitudes = np.asarray(altitudes, dtype=float)
     V_ref = model.data.V
-    low = [_edge(model, SLOW * V_ref, h) for h in altitudes]
-    high = [_edge(model, FAST * V_ref, h) for h in altitudes]
+    low = [_edge(model, SLOW * V_ref, h, "down to") for h in altitudes]
+    high = [_edge(model, FAST * V_ref, h, "up to") for h in altitudes]
     ceiling, V_ceiling = _ceiling(model, altitudes, V_ref, ceiling_tol, h_top)
     return Boundary(altitudes=altitudes, V_min=np.array([v for v, _ in low]), V_max=np.array([v for v, _ in high]),
                     min_limit=tuple(k for _, k in low), max_limit=tuple(k for _, k in high),
