@@ -364,7 +364,7 @@ def trim_sweep_figure(sweep, data, model):
     axes[2].annotate(r"$V_{ref}$", (data.V, 0.0), xycoords=("data", "axes fraction"),
                      xytext=(3, 4), textcoords="offset points", color="0.4")
     for edge, pt in edges.items():
-        below = [v for v in V_all if v < edge]
+        below = pt.condition.V < edge       # asked slower than the edge: the least trim speed
         lo, hi = (min(V_all), edge) if below else (edge, max(V_all))
         for a in axes:
             a.axvspan(lo, hi, color="0.88", zorder=0)

@@ -104,3 +104,37 @@ def test_constant_zero_signal_gets_a_readable_window(plt):
     ax = traj.plot("q").axes[0]
     assert ax.get_ylim() == pytest.approx((-1.0, 1.0))
     assert math.isclose(ax.get_xlim()[1] - ax.get_xlim()[0], 2.2, rel_tol=0.05)
+
+
+def test_the_trim_sweep_figure_shades_only_the_speeds_that_do_not_trim():
+    """Navion 50 to 300 ft/s at sea level: the speeds that trimmed (the trim results, not the
+    figure) lie outside every shaded band, and the band below V_ref is labelled the minimum
+    trim speed, the one above the maximum."""
+    import matplotlib.pyplot as plt
+    from matplotlib.patches import Rectangle
+
+    from aerotraj.aero.aircraft_data import load_aircraft
+    from aerotraj.models import aircraft_model
+    from aerotraj.plotting import trim_sweep_figure
+    from aerotraj.trim import Level, trim_sweep
+
+    model = aircraft_model("navion")
+    sweep = trim_sweep(model, [Level(V, 0.0) for V in np.linspace(50.0, 300.0, 11)])
+    trimmed = [pt.condition.V for pt in sweep if pt.success]
+    assert trimmed and len(trimmed) < len(sweep)
+    fig = trim_sweep_figure(sweep, load_aircraft("navion"), model)
+    try:
+        bands = [p for p in fig.axes[0].patches if isinstance(p, Rectangle)]
+        spans = [(p.get_x(), p.get_x() + p.get_width()) for p in bands]
+        assert len(spans) == 2
+        for lo, hi in spans:
+            assert not any(lo < V < hi for V in trimmed), (lo, hi, trimmed)
+        texts = [t.get_text() for t in fig.axes[1].texts]
+        V_ref = load_aircraft("navion").V
+        lows = [lo for lo, hi in spans if hi < V_ref]
+        highs = [hi for lo, hi in spans if lo > V_ref]
+        assert len(lows) == 1 and len(highs) == 1
+        assert sum("minimum trim speed" in t for t in texts) == 1
+        assert sum("maximum trim speed" in t for t in texts) == 1
+    finally:
+        plt.close(fig)
