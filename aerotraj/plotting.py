@@ -23,8 +23,8 @@ import numpy as np
 from .files import atomic_path
 from .units import convert
 
-__all__ = ["plot_signals", "short_label", "plain_ticks", "save_figure", "show_or_save", "flight_panels", "trim_sweep_figure",
-           "modes_figure", "SYMBOLS"]
+__all__ = ["plot_signals", "short_label", "plain_ticks", "save_figure", "show_or_save", "flight_panels",
+           "trim_sweep_figure", "modes_figure", "SYMBOLS"]
 
 #: Book symbols of signal names, used in short axis labels.
 SYMBOLS = {"alpha": "α", "beta": "β", "gamma": "γ", "theta": "θ", "phi": "φ", "psi": "ψ", "rho": "ρ",

@@ -215,7 +215,8 @@ def engines(n, threads, rounds):
           f"on {check.size} flights; medians of {rounds} interleaved rounds")
     print(f"    {'engine':34s} {'steps':>6s} {'µs/flight':>10s} {'height error [ft]':>18s} {'vs engine':>10s}")
     for k in fns:
-        print(f"    {k:34s} {steps.get(k, '-')!s:>6s} {per[k]:10.2f} {errs[k]:18.1e} {per[k] / per['aerotraj BatchEngine']:9.1f}x"
+        print(f"    {k:34s} {steps.get(k, '-')!s:>6s} {per[k]:10.2f} {errs[k]:18.1e} "
+              f"{per[k] / per['aerotraj BatchEngine']:9.1f}x"
               + ("  (timed on a subset of %d)" % subset if k in cv else ""))
     print(f"    builds: engine first compile {cold:.2f} s (empty cache), new batch size {warm * 1e3:.1f} ms (cached); "
           f"CasADi jit {cas_build:.2f} s; numba first call {nb_build:.2f} s")
@@ -296,7 +297,8 @@ def main(argv=None):
         return "MET" if ok else "NOT MET"
 
     print("\ntargets (judged on the numbers above)")
-    print(f"    ≤ {TARGET_US} µs per flight at ≤ {TOL:g} ft: {verdict(ours <= TARGET_US and errs['aerotraj BatchEngine'] <= TOL)}"
+    met = ours <= TARGET_US and errs['aerotraj BatchEngine'] <= TOL
+    print(f"    ≤ {TARGET_US} µs per flight at ≤ {TOL:g} ft: {verdict(met)}"
           f" - {ours:.2f} µs")
     if "numba RK4 (prange)" in per:
         print(f"    faster than numba RK4 on the same threads: {verdict(ours < per['numba RK4 (prange)'])} - "

@@ -70,7 +70,8 @@ print(f"inside the gold (r = 4.8 in): {p_hit:.3f} ± {p_se:.3f}")
 linear = study.linear()
 ratio = height["sd"] / linear.sd("height")
 print(f"linear estimate: sd {convert(linear.sd('height'), 'ft', 'in'):.4f} in "
-      f"(∂h/∂V0 = {linear.jacobian[0, 0] * 12:.4f} in per ft/s, ∂h/∂θ0 = {linear.jacobian[0, 1] * 12 * math.pi / 180:.3f} "
+      f"(∂h/∂V0 = {linear.jacobian[0, 0] * 12:.4f} in per ft/s, "
+      f"∂h/∂θ0 = {linear.jacobian[0, 1] * 12 * math.pi / 180:.3f} "
       f"in per degree); Monte Carlo / linear = {ratio:.4f}")
 assert abs(ratio - 1.0) < 0.03                      # the sampling error of an sd at n = 20 000 is 0.5 %
 

@@ -56,7 +56,8 @@ def landing(theta0):
 
 
 for step in (-0.5, 0.0, 0.5):
-    print(f"θ0 = {math.degrees(best.elevation) + step:8.4f}°: lands at {landing(best.elevation + math.radians(step)):.4f} ft")
+    print(f"θ0 = {math.degrees(best.elevation) + step:8.4f}°: "
+          f"lands at {landing(best.elevation + math.radians(step)):.4f} ft")
 assert landing(best.elevation) > max(landing(best.elevation + math.radians(s)) for s in (-0.5, 0.5))
 
 # %%

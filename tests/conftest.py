@@ -12,12 +12,25 @@ from __future__ import annotations
 
 import contextlib
 import io
+import os
+from pathlib import Path
 
 import pytest
+
+#: The checkout under test: imported from here in this process (pyproject's pytest
+#: ``pythonpath``) and in every child process (``PYTHONPATH``), never from an install elsewhere.
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def pytest_configure(config):
     config.addinivalue_line("markers", "slow: a test over about 10 s (still run in CI; deselect with -m 'not slow')")
+    paths = [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p]
+    if not any(Path(p).resolve() == ROOT for p in paths):
+        os.environ["PYTHONPATH"] = os.pathsep.join([str(ROOT), *paths])
+    import aerotraj
+    if Path(aerotraj.__file__).resolve().parent != ROOT / "aerotraj":
+        pytest.exit(f"the tests import aerotraj from {aerotraj.__file__}, not from this checkout {ROOT}; "
+                    f"run them from the checkout (python -m pytest) or with PYTHONPATH={ROOT}", returncode=4)
 
 
 @pytest.fixture(scope="session")

@@ -25,7 +25,7 @@ def test_json_output_has_the_named_modes_and_matrices(capsys):
     result = json.loads(capsys.readouterr().out)
     assert result["trim"]["success"] and result["trim"]["condition"]["type"] == "Level"
     modes = {m["name"]: m for m in result["modes"]}
-    for name, (re, im) in ROOTS.items():
+    for name, (re, _) in ROOTS.items():
         got = complex(*modes[name]["eigenvalue"])
         navion_reference.assert_root_matches(name, got)
         assert modes[name]["wn"] == pytest.approx(abs(got)) and modes[name]["zeta"] == pytest.approx(-re / abs(got),

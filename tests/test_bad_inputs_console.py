@@ -52,7 +52,8 @@ def _file_cases(tmp):
     """Output paths for every command: empty, under a regular file, a file, in /proc."""
     blocker = tmp / "a_file"
     for command, prefix in COMMANDS.items():
-        yield f"{command} --out ''", [*prefix, "--out", ""], 2, rf"^aerotraj {command}: error: argument --out: an empty path"
+        yield (f"{command} --out ''", [*prefix, "--out", ""], 2,
+               rf"^aerotraj {command}: error: argument --out: an empty path")
         yield (f"{command} --out under a file", [*prefix, "--out", str(blocker / "sub")], 2,
                rf"^aerotraj {command}: error: --out '.*/a_file/sub': cannot create or write the directory "
                rf"\(Not a directory\); give a writable directory")
@@ -115,7 +116,8 @@ CASES = [
      r"the thrust reaches its limit T_max = 462 lbf; largest achievable sideslip ≈ 12\.32°; the thrust needed"),
     ("sideslip 45", ["trim", "navion", "--beta", "45"], 1,
      r"the thrust reaches its limit T_max = 462 lbf; largest achievable sideslip ≈ 12\.32°$"),
-    ("sideslip -60", ["trim", "navion", "--beta", "-60"], 1, r"\(T_max\)|T_max = 462 lbf; largest achievable sideslip ≈ -12\.32°$"),
+    ("sideslip -60", ["trim", "navion", "--beta", "-60"], 1,
+     r"\(T_max\)|T_max = 462 lbf; largest achievable sideslip ≈ -12\.32°$"),
     ("absurd speed", ["trim", "navion", "--speed", "1e6"], 1,
      r"no trim found for level flight at V = 1e\+06 ft/s.*followed a path of conditions from the reference flight "
      r"only up to V = \d+(\.\d+)? ft/s: there the thrust is [\d.e+]+ times the weight, and beyond it the "

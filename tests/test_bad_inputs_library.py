@@ -25,7 +25,7 @@ from aerotraj.models import ARROW_7_3_4, aircraft_model
 from aerotraj.ocp import OptimalControlProblem, ProblemError
 from aerotraj.simulate import Stop, simulate, simulate_batch
 from aerotraj.trajectory import Trajectory
-from aerotraj.trim import Level, TrimError, trim
+from aerotraj.trim import Level, TrimError
 
 ROOT = Path(__file__).resolve().parents[1]
 ARROW = ARROW_7_3_4.model()
@@ -333,19 +333,25 @@ ocp_row("span end below a free start", lambda o: o.span(o.variable("t0", guess=0
         r"span: the end must exceed the start, got span\(t0, \(t0-1\)\) \(length -1\.0\)")
 ocp_row("span on a state", lambda o: o.span(0.0, o["x"]),
         r"span end may depend only on parameters and decision variables")
-ocp_row("variable guess NaN", lambda o: o.variable("T", guess=math.nan), r"variable 'T' guess must be a finite number, got nan")
-ocp_row("variable guess inf", lambda o: o.variable("T", guess=math.inf), r"variable 'T' guess must be a finite number, got inf")
+ocp_row("variable guess NaN", lambda o: o.variable("T", guess=math.nan),
+        r"variable 'T' guess must be a finite number, got nan")
+ocp_row("variable guess inf", lambda o: o.variable("T", guess=math.inf),
+        r"variable 'T' guess must be a finite number, got inf")
 ocp_row("variable lower > upper", lambda o: o.variable("T", guess=1.0, lower=2.0, upper=1.0),
         r"variable 'T': lower 2\.0 exceeds upper 1\.0")
 ocp_row("variable guess outside", lambda o: o.variable("T", guess=5.0, upper=1.0),
         r"variable 'T': guess 5\.0 is outside its bounds \[-inf, 1\.0\]")
 ocp_row("variable lower=+inf", lambda o: o.variable("T", guess=1.0, lower=math.inf),
         r"variable 'T': lower=inf, upper=inf admit no value")
-ocp_row("variable guess as text", lambda o: o.variable("T", guess="1 s"), r"variable 'T' guess must be a number, got '1 s'")
+ocp_row("variable guess as text", lambda o: o.variable("T", guess="1 s"),
+        r"variable 'T' guess must be a number, got '1 s'")
 ocp_row("variable guess None", lambda o: o.variable("T", guess=None), r"variable 'T' guess must be a number, got None")
-ocp_row("parameter value NaN", lambda o: o.parameter("D", math.nan), r"parameter 'D' value must be a finite number, got nan")
-ocp_row("parameter value inf", lambda o: o.parameter("D", -math.inf), r"parameter 'D' value must be a finite number, got -inf")
-ocp_row("parameter value as text", lambda o: o.parameter("D", "one"), r"parameter 'D' value must be a number, got 'one'")
+ocp_row("parameter value NaN", lambda o: o.parameter("D", math.nan),
+        r"parameter 'D' value must be a finite number, got nan")
+ocp_row("parameter value inf", lambda o: o.parameter("D", -math.inf),
+        r"parameter 'D' value must be a finite number, got -inf")
+ocp_row("parameter value as text", lambda o: o.parameter("D", "one"),
+        r"parameter 'D' value must be a number, got 'one'")
 ocp_row("parameter name taken", lambda o: o.parameter("x", 1.0), r"name 'x' is already used by the model")
 ocp_row("name not an identifier", lambda o: o.variable("final time", guess=1.0),
         r"name must be an identifier string, got 'final time'")
@@ -379,11 +385,13 @@ def _solve_row(name, solve, pattern):
 
 _solve_row("parameter NaN", lambda s: s.solve({"D": math.nan}), r"parameter 'D' .*has no finite value \(nan\)")
 _solve_row("parameter as text", lambda s: s.solve({"D": "far"}), r"parameter 'D' must be a number, got 'far'")
-_solve_row("unknown parameter", lambda s: s.solve({"DD": 1.0}), r"unknown parameter 'DD'; parameters of this problem: D")
+_solve_row("unknown parameter", lambda s: s.solve({"DD": 1.0}),
+           r"unknown parameter 'DD'; parameters of this problem: D")
 _solve_row("decision guess NaN", lambda s: s.solve(guess={"T": math.nan}),
            r"guess of decision 'T' must be finite, got nan")
 _solve_row("state guess as text", lambda s: s.solve(guess={"x": "a"}), r"guess of 'x' must be a number, got 'a'")
-_solve_row("control guess as text", lambda s: s.solve(guess={"a": "full"}), r"guess of 'a' must be a number, got 'full'")
+_solve_row("control guess as text", lambda s: s.solve(guess={"a": "full"}),
+           r"guess of 'a' must be a number, got 'full'")
 _solve_row("guess callable not vectorised", lambda s: s.solve(guess={"x": lambda t: [1.0, 2.0]}),
            r"guess of 'x': the callable returned shape \(2,\) for 17 values of t; it must be vectorised")
 _solve_row("guess callable NaN", lambda s: s.solve(guess={"x": lambda t: np.where(t > 0.5, np.nan, t)}),

@@ -218,7 +218,7 @@ def test_command_high_arc_with_height_speed_and_wind(tmp_path):
 @pytest.mark.parametrize("yards", [50.0, 200.0, 280.0])
 def test_both_arcs_match_shooting_across_the_reachable_ranges(launch, yards):
     R = 3.0 * yards
-    for arc, kind in (("low", "target"), ("high", "target_time")):
+    for arc in ("low", "high"):
         res = launch.elevation(R, arc=arc)
         assert res.success, res.message
         ref = scipy_arrow.elevation(R) if arc == "low" else scipy_arrow.high_arc_elevation(R)

@@ -52,7 +52,8 @@ def test_bad_options_exit_2_naming_the_option(argv, capsys):
 def test_workers_without_dask_say_how_to_install_it(monkeypatch, capsys):
     real = importlib.util.find_spec
     monkeypatch.setattr(importlib.util, "find_spec",
-                        lambda name, *args: None if name.split(".")[0] in ("dask", "distributed") else real(name, *args))
+                        lambda name, *args: None if name.split(".")[0] in ("dask", "distributed")
+                        else real(name, *args))
     assert cli.main(["dispersion", "--samples", "10", "--workers", "2"]) == 2
     assert "pip install 'aerotraj[distributed]'" in capsys.readouterr().err
 

@@ -316,7 +316,7 @@ def test_navion_roots_match_the_data_readme_to_its_printed_digits(navion_lin):
 
     modes = {m.name: m for m in navion_lin.modes()}
     assert set(modes) == set(NAVION_ROOTS) | {"heading", "position x_f", "position y_f", "position z_f"}
-    for name, root in NAVION_ROOTS.items():
+    for name in NAVION_ROOTS:
         navion_reference.assert_root_matches(name, modes[name].eigenvalue)
     # and the five named modes carry the ten non-zero eigenvalues; the other two are zero
     assert sum(len(modes[n].eigenvalues) for n in NAVION_ROOTS) == 8

@@ -12,7 +12,6 @@ import math
 import os
 from pathlib import Path
 
-import casadi as ca
 import numpy as np
 import pytest
 

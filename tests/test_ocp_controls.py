@@ -284,7 +284,8 @@ def test_guesses_are_sampled_at_the_control_points():
                               "u": lambda t: 6 - 12 * t})
     assert sol.success and sol.iterations <= 1
     # a piecewise-constant solution's trajectory guesses the polynomial problem, and the reverse
-    constant = minimum_energy(N=4, degree=3, control_degree=0).build().solve(guess={"x": lambda t: t, "v": 1.0, "u": 0.0})
+    constant = minimum_energy(N=4, degree=3, control_degree=0).build().solve(
+        guess={"x": lambda t: t, "v": 1.0, "u": 0.0})
     again = solver.solve(guess=constant)
     assert again.success and again.objective == pytest.approx(12.0, abs=1e-9)
     assert constant.solver.solve(guess=again).success

@@ -73,7 +73,7 @@ def goddard_optimum():
         return D0 * v * v * math.exp(-beta * (h - 1)), 1 / h**2
 
     def surface(t, y):
-        (h, v, m), (D, g) = y, forces(y[0], y[1])
+        (_, v, m), (D, g) = y, forces(y[0], y[1])
         return D * (1 + v / c) - m * g
 
     def singular(h, v, m):
@@ -83,7 +83,7 @@ def goddard_optimum():
 
     def flight(thrust):
         def rates(t, y):
-            (h, v, m), (D, g), T = y, forces(y[0], y[1]), thrust(*y)
+            (_, v, m), (D, g), T = y, forces(y[0], y[1]), thrust(*y)
             return [v, (T - D) / m - g, -T / c]
         return rates
 

@@ -146,7 +146,8 @@ def test_steady_sideslip(navion):
     assert point.success and point.max_residual < 1e-9
     assert point["beta"] == pytest.approx(beta, abs=1e-13)
     assert abs(point["da"]) > 0.1 * DEG and abs(point["dr"]) > 1 * DEG         # cross controls
-    assert point["dr"] * beta > 0 and point["phi"] * beta > 0                   # rudder into, bank against the slip's side force
+    # rudder into, bank against the slip's side force
+    assert point["dr"] * beta > 0 and point["phi"] * beta > 0
     # moment balance of the README model: Cl = Cn = 0 with p = r = 0
     c = NAVION.coefficients
     Cl = c["Cl_beta"] * beta + c["Cl_da"] * point["da"] + c["Cl_dr"] * point["dr"]

@@ -125,8 +125,8 @@ def _silence_stdout() -> None:
     try:
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
-    except (OSError, ValueError, AttributeError):
-        pass
+    except (OSError, ValueError, AttributeError):   # no file descriptor (a StringIO): nothing to point
+        return                                      # elsewhere, and the reader has gone anyway
 
 
 def guarded(prog: str, work: Callable[[], int]) -> int:

@@ -31,7 +31,8 @@ from .. import export
 from ..linearize import linearize
 from ..plotting import modes_figure, save_figure
 from ..trim import trim
-from ._common import add_out_argument, add_output_arguments, format_table, make_main, open_output, publish, reports_errors
+from ._common import add_out_argument, add_output_arguments, format_table, make_main, open_output, publish, \
+    reports_errors
 from .trim import add_aircraft_arguments, aircraft_from_args, condition_from_args, console_message
 
 __all__ = ["add_arguments", "run", "main", "plot_modes", "modes_table"]

@@ -30,6 +30,7 @@ from .launches import UNITS, VARIABLES, DispersionError, Launch, PlanarLaunch, S
 from .statistics import ellipse, hit_fraction, summary
 from .study import CHUNK, Dispersion, DispersionResult, LinearEstimate
 
-__all__ = ["Dispersion", "DispersionResult", "LinearEstimate", "Launch", "PlanarLaunch", "SpatialLaunch", "Distribution", "Normal", "Uniform", "Samples",
+__all__ = ["Dispersion", "DispersionResult", "LinearEstimate", "Launch", "PlanarLaunch", "SpatialLaunch",
+           "Distribution", "Normal", "Uniform", "Samples",
            "DispersionError", "VARIABLES", "UNITS", "BLOCK", "CHUNK", "draw", "summary", "ellipse", "hit_fraction",
            "plot_dispersion"]

@@ -11,7 +11,6 @@ travels to Dask workers, which build (and cache) the model once each.
 from __future__ import annotations
 
 import dataclasses
-import math
 from typing import Callable, Sequence
 
 import numpy as np

@@ -103,7 +103,7 @@ def plot_modes(env: Envelope, path) -> Path:
     for i, h in enumerate(env.altitudes):
         if not np.any(np.isfinite(env.wn[i])):
             continue
-        for k, mode in enumerate(MODES):
+        for k in range(len(MODES)):
             axes[0, k].plot(env.speeds, env.wn[i, :, k], marker=".", label=f"h = {h:,.0f} {length}")
             axes[1, k].plot(env.speeds, env.zeta[i, :, k], marker=".")
     for k, mode in enumerate(MODES):

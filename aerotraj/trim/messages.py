@@ -43,7 +43,8 @@ def _describe(model: Model, c) -> str:
     spec = {"bank": f"bank {math.degrees(c.bank or 0):.4g}°",
             "turn_rate": f"turn rate {math.degrees(c.turn_rate or 0):.4g}°/s",
             "load_factor": f"load factor {c.load_factor}"}[c.kind]
-    return f"coordinated {'climbing ' if c.gamma > 0 else 'descending ' if c.gamma < 0 else 'level '}turn with {spec}{path}, {speed}"
+    climb = "climbing " if c.gamma > 0 else "descending " if c.gamma < 0 else "level "
+    return f"coordinated {climb}turn with {spec}{path}, {speed}"
 
 
 def _limit_text(model: Model, name: str, limits: Limits) -> str:
