@@ -2,7 +2,7 @@
 
 Used by ``aerotraj bow-elevation`` (top and side view with the aim line, the wind arrow
 and the target) and ``aerotraj sight-tape`` (elevation and azimuth of the marks against
-distance, with the gaps). Files are written atomically (:func:`aerotraj.files.atomic_path`).
+distance, with the gaps). Files are written atomically (:func:`aerotraj.plotting.save_figure`).
 """
 
 from __future__ import annotations
@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from ..files import atomic_path
+from ..plotting import save_figure
 from ..units import convert
 
 __all__ = ["plot_views", "plot_tape"]
@@ -79,9 +79,7 @@ def plot_views(track: dict, path, title: str, *, elevation: float, azimuth: floa
     top.legend(loc="lower right", fontsize=8)
     side.legend(loc="upper right", fontsize=8)
     fig.suptitle(title, fontsize=12)
-    with atomic_path(path, suffix=".png") as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    plt.close(fig)
+    save_figure(fig, path, dpi=110)
 
 
 def plot_tape(records: list[dict], path, title: str) -> None:
@@ -119,6 +117,4 @@ def plot_tape(records: list[dict], path, title: str) -> None:
     az.set_title("azimuth (wind lead)")
     az.grid(True, alpha=0.3)
     fig.suptitle(title, fontsize=12)
-    with atomic_path(path, suffix=".png") as tmp:
-        fig.savefig(tmp, dpi=110, format="png")
-    plt.close(fig)
+    save_figure(fig, path, dpi=110)

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from ..files import atomic_path
+from ..plotting import save_figure
 from ..units import convert
 
 __all__ = ["plot_dispersion"]
@@ -92,7 +92,5 @@ def plot_dispersion(result, path=None, *, trajectories=(), target_radius: float 
         fig.suptitle(title)
     if path is None:
         return fig
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110, format=str(path).rsplit(".", 1)[-1])
-    plt.close(fig)
+    save_figure(fig, path, dpi=110)
     return None

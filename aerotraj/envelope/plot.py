@@ -14,18 +14,12 @@ from pathlib import Path
 
 import numpy as np
 
-from ..files import atomic_path
+from ..plotting import save_figure
 from .table import MODES, Envelope
 
 __all__ = ["plot_envelope", "plot_modes"]
 
 _MARKERS = {"trimmed": ("o", "C0"), "stall": ("v", "C3"), "thrust": ("^", "C1"), "ceiling": ("x", "0.5")}
-
-
-def _save(fig, path: Path) -> Path:
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=110, format=Path(path).suffix.lstrip(".") or "png")
-    return Path(path)
 
 
 def _units(env: Envelope) -> tuple[str, str]:
@@ -75,8 +69,7 @@ def plot_envelope(env: Envelope, path) -> Path:
     ax.ticklabel_format(useOffset=False, style="plain")
     ax.set_title(f"{env.aircraft}: steady level flight envelope")
     ax.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize=9)
-    path = _save(fig, Path(path))
-    plt.close(fig)
+    path = save_figure(fig, path, dpi=110)
     return path
 
 
@@ -113,6 +106,5 @@ def plot_modes(env: Envelope, path) -> Path:
         axes[1, k].set_xlabel(f"airspeed V [{speed}]")
     axes[0, 0].legend(fontsize=8)
     fig.suptitle(f"{env.aircraft}: modes across the envelope (steady level flight)")
-    path = _save(fig, Path(path))
-    plt.close(fig)
+    path = save_figure(fig, path, dpi=110)
     return path
