@@ -65,7 +65,7 @@ def atomic_path(path, *, suffix: str | None = None):
         raise FileWriteError(path, "the path names no file")
     directory = path.parent
     try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix if suffix is None else suffix,
+        fd, name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=path.suffix if suffix is None else suffix,
                                    dir=directory)
     except FileNotFoundError:
         raise FileWriteError(path, f"the directory {os.fspath(directory)!r} does not exist") from None
@@ -75,7 +75,7 @@ def atomic_path(path, *, suffix: str | None = None):
     except OSError as err:
         raise FileWriteError(path, err.strerror or str(err)) from None
     os.close(fd)
-    tmp = Path(tmp)
+    tmp = Path(name)
     try:
         yield tmp
         _fsync(tmp)

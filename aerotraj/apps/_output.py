@@ -58,7 +58,7 @@ _STAGING = re.compile(r"^\.aerotraj-run-(\d+)-")
 try:                                    # POSIX; elsewhere commits are not serialised
     import fcntl
 except ImportError:                     # pragma: no cover - Windows
-    fcntl = None
+    fcntl = None  # type: ignore[assignment]
 
 
 class OutputPathError(FileWriteError, ValueError):
@@ -322,11 +322,12 @@ class RunOutput:
             The directory could not be written (the earlier result.json stays).
         """
         self.adopt()
-        written = None
+        written, listed = None, set()
         if self.manifest:
             written = {**(record or {}), "producer": PRODUCER, "files": [*self.names, MANIFEST],
                        "sha256": {name: _sha256(self.staging / name) for name in self.names}}
             check_finite(written)
+            listed = set(written["files"])
             text = json.dumps(written, indent=2, allow_nan=False) + "\n"
         try:
             with _interrupts_deferred(), _locked(self.directory):
@@ -339,7 +340,7 @@ class RunOutput:
                     write_text(self.directory / MANIFEST, text)
                     self.committed.append(self.directory / MANIFEST)
                     for name in stale:
-                        if name not in written["files"]:
+                        if name not in listed:
                             with contextlib.suppress(FileNotFoundError):
                                 (self.directory / name).unlink()
         except FileWriteError:
