@@ -1,0 +1,493 @@
+"""Tabulated functions of one to four variables that enter CasADi models (:class:`Table`).
+
+Aircraft and engine data come as tables: lift over angle of attack and Mach, thrust over
+Mach and altitude. A :class:`Table` is such a function written as a CasADi expression,
+so the same object is evaluated on Python floats, element-wise on numpy arrays, and on
+CasADi ``SX`` / ``MX`` / ``DM``, and inside a ``make_model`` build it is differentiated
+exactly, to second order, like every other term of the model (``casadi.interpolant``'s
+smooth ``"bspline"`` cannot enter ``SX`` at all).
+
+How a table interpolates
+------------------------
+Along one axis with breakpoints :math:`x_0 < \\dots < x_{n-1}` and cell width
+:math:`h_m = x_{m+1} - x_m`, each method is a piecewise polynomial:
+
+``"linear"``
+    straight lines between breakpoints, as JSBSim interpolates; continuous only (C⁰):
+    the slope jumps at every breakpoint.
+``"pchip"``
+    the piecewise cubic Hermite interpolant of Fritsch and Carlson (*SIAM J. Numer.
+    Anal.* 17, 1980, as in scipy's ``PchipInterpolator``): node slopes are weighted
+    harmonic means of the neighbouring secant slopes, zero at a local extremum, so the
+    curve never overshoots monotone data; C¹.
+``"cubic"``
+    the not-a-knot cubic spline (de Boor, *A Practical Guide to Splines*, ch. IV, as in
+    scipy's ``CubicSpline``); C², the default for optimisation.
+
+On cell :math:`m`, with :math:`t = (x - x_m)/h_m`, pchip and cubic are the cubic
+Hermite form with node values :math:`y` and node slopes :math:`s`
+
+.. math:: f = y_m h_{00}(t) + h_m s_m h_{10}(t) + y_{m+1} h_{01}(t) + h_m s_{m+1} h_{11}(t),
+
+:math:`h_{00} = (1+2t)(1-t)^2`, :math:`h_{10} = t(1-t)^2`, :math:`h_{01} = t^2(3-2t)`,
+:math:`h_{11} = t^2(t-1)`. The spline's slopes are a fixed linear map of the values
+(:math:`s = S y`, the not-a-knot system solved once for every unit datum), so the spline
+and the straight lines are linear in the data: a value is :math:`\\sum_i w_i(x) y_i` with
+cardinal weights :math:`w_i`. In several dimensions these apply axis by axis (a tensor
+product, as scipy's ``RegularGridInterpolator``): the last axis is interpolated for
+every index of the others, then the next axis on the folded values, down to the first.
+Pchip slopes depend non-linearly on the data, so after the first fold they are computed
+symbolically from the folded values, exactly as ``RegularGridInterpolator(method="pchip")``
+does with numbers.
+
+A cell is chosen by comparisons with the breakpoints (indicators that are piecewise
+constant, with zero derivative), so the expression has one branch per cell and every
+derivative CasADi takes of it is exact; the expression grows with the number of data,
+not with their product over branches.
+
+Outside the grid
+----------------
+``extrapolate="clamp"`` holds the end values, as JSBSim does: each argument is clamped
+to its axis, :math:`c = \\min(\\max(x, x_0), x_{n-1})`, and the derivative along an axis
+is zero beyond it. ``"linear"`` continues the table as its tangent plane at the nearest
+grid point, :math:`f(x) = f(c) + \\nabla f(c) \\cdot (x - c)`: along one axis, the end
+slope of the interpolant (the end cell's slope for straight lines, the spline's end
+slope for the cubic), with the value and the slope continuous across the face.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+import re
+from collections.abc import Sequence
+
+import casadi as ca
+import numpy as np
+
+__all__ = ["EXTRAPOLATIONS", "FEWEST_BREAKPOINTS", "METHODS", "Table", "TableError"]
+
+METHODS = ("linear", "pchip", "cubic")
+EXTRAPOLATIONS = ("clamp", "linear")
+#: the fewest breakpoints an axis needs for each method
+FEWEST_BREAKPOINTS = {"linear": 2, "pchip": 3, "cubic": 4}
+MAX_DIMENSIONS = 4
+
+
+class TableError(ValueError):
+    """A table that cannot be built or called as asked; the message names the table and the fix."""
+
+
+# ----------------------------------------------------------------------------- one axis
+
+
+def _cells(breakpoints: Sequence[float], x):
+    """Indicator (1 on the cell holding ``x``, else 0) and local coordinate of each cell.
+
+    ``x`` lies inside the axis (it has been clamped). A breakpoint belongs to the cell on
+    its right, the last breakpoint to the last cell, so exactly one indicator is 1.
+    """
+    n = len(breakpoints)
+    at_or_right = [x >= breakpoints[m] for m in range(1, n - 1)]
+    steps = [1] + at_or_right + [0]
+    indicator = [steps[m] - steps[m + 1] for m in range(n - 1)]
+    local = [(x - breakpoints[m]) / (breakpoints[m + 1] - breakpoints[m]) for m in range(n - 1)]
+    return indicator, local
+
+
+def _hermite_basis(breakpoints: Sequence[float], x):
+    """Value and slope basis of the cubic Hermite form at ``x``: ``f = Σ y_i H0_i + s_i H1_i``."""
+    n = len(breakpoints)
+    indicator, local = _cells(breakpoints, x)
+    value = [0] * n
+    slope = [0] * n
+    for m, (on, t) in enumerate(zip(indicator, local)):
+        width = breakpoints[m + 1] - breakpoints[m]
+        rest = 1 - t
+        value[m] += on * ((1 + 2 * t) * rest * rest)
+        slope[m] += on * (width * t * rest * rest)
+        value[m + 1] += on * (t * t * (3 - 2 * t))
+        slope[m + 1] -= on * (width * t * t * rest)
+    return value, slope
+
+
+def _hat_weights(breakpoints: Sequence[float], x):
+    """Cardinal weights of straight-line interpolation at ``x`` (two are non-zero)."""
+    n = len(breakpoints)
+    indicator, local = _cells(breakpoints, x)
+    weights = [0] * n
+    for m, (on, t) in enumerate(zip(indicator, local)):
+        weights[m] += on * (1 - t)
+        weights[m + 1] += on * t
+    return weights
+
+
+def _secants(breakpoints: Sequence[float]) -> np.ndarray:
+    """``D`` with ``D @ y`` the secant slopes ``(y[k+1] - y[k]) / h[k]``."""
+    n = len(breakpoints)
+    h = np.diff(breakpoints)
+    secants = np.zeros((n - 1, n))
+    secants[np.arange(n - 1), np.arange(n - 1)] = -1.0 / h
+    secants[np.arange(n - 1), np.arange(1, n)] = 1.0 / h
+    return secants
+
+
+def _spline_slopes(breakpoints: Sequence[float]) -> np.ndarray:
+    """``S`` with ``S @ y`` the node slopes of the not-a-knot cubic spline through ``y``.
+
+    The interior rows are continuity of the second derivative,
+    ``h_i s_{i-1} + 2 (h_{i-1} + h_i) s_i + h_{i-1} s_{i+1} = 3 (h_i δ_{i-1} + h_{i-1} δ_i)``;
+    the end rows make the third derivative continuous at the second and the last but one
+    breakpoint (not-a-knot).
+    """
+    n = len(breakpoints)
+    h = np.diff(breakpoints)
+    secant = _secants(breakpoints)
+    lhs = np.zeros((n, n))
+    rhs = np.zeros((n, n))
+    for i in range(1, n - 1):
+        lhs[i, i - 1:i + 2] = h[i], 2.0 * (h[i - 1] + h[i]), h[i - 1]
+        rhs[i] = 3.0 * (h[i] * secant[i - 1] + h[i - 1] * secant[i])
+    span = h[0] + h[1]
+    lhs[0, :2] = h[1], span
+    rhs[0] = ((h[0] + 2.0 * span) * h[1] * secant[0] + h[0] ** 2 * secant[1]) / span
+    span = h[-1] + h[-2]
+    lhs[-1, -2:] = span, h[-2]
+    rhs[-1] = (h[-1] ** 2 * secant[-2] + (2.0 * span + h[-1]) * h[-2] * secant[-1]) / span
+    return np.linalg.solve(lhs, rhs)
+
+
+def _pchip_slopes(breakpoints: Sequence[float], y: list) -> list:
+    """Fritsch-Carlson node slopes of the columns ``y`` (one per breakpoint; DM or SX).
+
+    Written with CasADi operations so the same rule serves numbers (the first fold) and
+    symbols (the folded values of the later axes). Branches that are not taken are kept
+    finite (a NaN there would leak into CasADi's derivatives).
+    """
+    h = np.diff(breakpoints)
+    n = len(breakpoints)
+    secant = [(y[k + 1] - y[k]) / h[k] for k in range(n - 1)]
+    slopes = [None] * n
+    for k in range(1, n - 1):
+        left, right = secant[k - 1], secant[k]
+        monotone = ca.logic_and(ca.sign(left) == ca.sign(right), left != 0)
+        w1, w2 = 2.0 * h[k] + h[k - 1], h[k] + 2.0 * h[k - 1]
+        safe_left = ca.if_else(monotone, left, 1.0)
+        safe_right = ca.if_else(monotone, right, 1.0)
+        mean = (w1 + w2) / (w1 / safe_left + w2 / safe_right)
+        slopes[k] = ca.if_else(monotone, mean, 0.0)
+    slopes[0] = _pchip_end(h[0], h[1], secant[0], secant[1])
+    slopes[-1] = _pchip_end(h[-1], h[-2], secant[-1], secant[-2])
+    return slopes
+
+
+def _pchip_end(h0: float, h1: float, m0, m1):
+    """End slope of pchip: the three-point estimate, kept the secant's sign and ≤ 3 secants."""
+    slope = ((2.0 * h0 + h1) * m0 - h0 * m1) / (h0 + h1)
+    flips = ca.sign(slope) != ca.sign(m0)
+    steep = ca.logic_and(ca.sign(m0) != ca.sign(m1), ca.fabs(slope) > 3.0 * ca.fabs(m0))
+    return ca.if_else(flips, 0.0, ca.if_else(steep, 3.0 * m0, slope))
+
+
+def _clamp(x, low: float, high: float):
+    """``x`` held in ``[low, high]``, passing its derivative on at the ends themselves.
+
+    (``fmin``/``fmax`` would halve it there: CasADi splits a tie's derivative.)
+    """
+    return ca.if_else(x < low, low, ca.if_else(x > high, high, x))
+
+
+# ----------------------------------------------------------------------------- the table
+
+
+def _table_error(name, message):
+    return TableError(f"table {name!r}: {message}")
+
+
+def _check_axis(name: str, k: int, axis, method: str) -> tuple[float, ...]:
+    if isinstance(axis, (str, bytes)) or not isinstance(axis, Sequence | np.ndarray):
+        raise _table_error(name, f"grid[{k}] must be a sequence of breakpoints, got {axis!r}; "
+                                 "write grid=[[x0, x1, ...], ...], one list per dimension")
+    try:
+        points = np.asarray(axis, dtype=float)
+    except (TypeError, ValueError):
+        raise _table_error(name, f"grid[{k}] must hold numbers, got {axis!r}") from None
+    if points.ndim != 1:
+        raise _table_error(name, f"grid[{k}] must be a flat sequence of breakpoints, "
+                                 f"got an array of shape {points.shape}")
+    if not np.all(np.isfinite(points)):
+        bad = int(np.flatnonzero(~np.isfinite(points))[0])
+        raise _table_error(name, f"grid[{k}][{bad}] is {points[bad]}; breakpoints must be finite")
+    fewest = FEWEST_BREAKPOINTS[method]
+    if points.size < fewest:
+        raise _table_error(name, f"grid[{k}] has {points.size} breakpoint(s); method {method!r} "
+                                 f"needs at least {fewest} per axis (add breakpoints or use "
+                                 f"method='linear', which needs 2)")
+    steps = np.diff(points)
+    if np.any(steps <= 0):
+        i = int(np.flatnonzero(steps <= 0)[0])
+        raise _table_error(name, f"grid[{k}] is not strictly increasing: breakpoint {i + 1} "
+                                 f"({points[i + 1]!r}) does not exceed breakpoint {i} "
+                                 f"({points[i]!r}); sort the breakpoints and remove repeats "
+                                 "(and reorder values to match)")
+    return tuple(float(p) for p in points)
+
+
+class Table:
+    """A function of one to four variables tabulated on a grid, for numbers and CasADi symbols.
+
+    Parameters
+    ----------
+    name : str
+        What the table is (``"CL"``, ``"thrust"``), used in its error messages and as the
+        name of its CasADi function.
+    grid : sequence of sequences of float
+        One strictly increasing sequence of breakpoints per independent variable (1 to 4
+        of them), in the units of that variable (angles in [rad]).
+    values : array_like of float
+        The tabulated values, indexed like the grid in numpy C order: ``values[i][j]``
+        belongs to ``(grid[0][i], grid[1][j])``; its shape is
+        ``(len(grid[0]), len(grid[1]), ...)``.
+    method : {"cubic", "pchip", "linear"}
+        ``"cubic"``: the not-a-knot cubic spline, C² (the default: what an optimiser
+        wants); ``"pchip"``: the shape-preserving cubic (C¹, never overshoots monotone
+        data); ``"linear"``: straight lines as JSBSim interpolates (C⁰).
+    extrapolate : {"clamp", "linear"}
+        Outside the grid: ``"clamp"`` holds the end values (as JSBSim does; zero
+        derivative there) or ``"linear"`` continues with the end slopes (the tangent
+        plane at the nearest grid point).
+
+    Raises
+    ------
+    TableError
+        Naming the table and the fix: a grid that is not strictly increasing, too few
+        breakpoints for the method, ``values`` not of the grid's shape, NaN or infinity
+        in the grid or the values, an unknown method or extrapolation.
+
+    Notes
+    -----
+    Call it with one argument per dimension: Python numbers give a float, numpy arrays
+    (broadcast together) an array element-wise, CasADi ``SX``, ``MX`` or ``DM`` a matrix
+    of the same kind, element-wise. The interpolation is described in the module
+    docstring.
+
+    Examples
+    --------
+    >>> import casadi as ca
+    >>> from aerotraj.tables import Table
+    >>> CL = Table("CL", [[-0.1, 0.0, 0.1, 0.2]], [-0.4, 0.1, 0.6, 1.0])
+    >>> round(CL(0.05), 6)
+    0.353125
+    >>> alpha = ca.SX.sym("alpha")
+    >>> dCL = ca.jacobian(CL(alpha), alpha)     # exact, in the model's SX graph
+    """
+
+    def __init__(self, name: str, grid, values, *, method: str = "cubic",
+                 extrapolate: str = "clamp"):
+        if not isinstance(name, str) or not name.strip():
+            raise TableError(f"a table's name must be a non-empty string, got {name!r}")
+        if method not in METHODS:
+            raise _table_error(name, f"method must be one of {', '.join(map(repr, METHODS))}, "
+                                     f"got {method!r}")
+        if extrapolate not in EXTRAPOLATIONS:
+            raise _table_error(name, "extrapolate must be one of "
+                                     f"{', '.join(map(repr, EXTRAPOLATIONS))}, got {extrapolate!r}")
+        if isinstance(grid, (str, bytes)) or not isinstance(grid, Sequence | np.ndarray):
+            raise _table_error(name, f"grid must be a list of breakpoint sequences, got {grid!r}")
+        if len(grid) and all(isinstance(axis, numbers.Real) for axis in grid):
+            raise _table_error(name, "grid must be a list of breakpoint sequences, one per "
+                                     f"dimension; for a table of one variable write grid=[{list(grid)!r}]")
+        if not 1 <= len(grid) <= MAX_DIMENSIONS:
+            raise _table_error(name, f"grid has {len(grid)} axes; a table has 1 to {MAX_DIMENSIONS}")
+        self._name = name
+        self._method = method
+        self._extrapolate = extrapolate
+        self._grid = tuple(_check_axis(name, k, axis, method) for k, axis in enumerate(grid))
+        shape = tuple(len(axis) for axis in self._grid)
+        try:
+            data = np.array(values, dtype=float)
+        except (TypeError, ValueError):
+            raise _table_error(name, "values must be an array of numbers of shape "
+                                     f"{shape} (one per grid point)") from None
+        if data.shape != shape:
+            raise _table_error(name, f"values have shape {data.shape} but the grid's is {shape} "
+                                     "(len of each grid axis, in order; values[i][j] belongs "
+                                     "to (grid[0][i], grid[1][j]))")
+        if not np.all(np.isfinite(data)):
+            bad = tuple(int(i) for i in np.argwhere(~np.isfinite(data))[0])
+            raise _table_error(name, f"values{list(bad)} is {data[bad]}; every value must be finite")
+        data.setflags(write=False)
+        self._values = data
+        symbols = [ca.SX.sym(f"x{k}") for k in range(len(shape))]
+        label = "table_" + re.sub(r"\W", "_", name)
+        self._function = ca.Function(label, symbols, [self._expression(symbols)],
+                                     [f"x{k}" for k in range(len(shape))], ["value"])
+        self._maps: dict[int, ca.Function] = {}
+
+    # -- what it is
+
+    @property
+    def name(self) -> str:
+        """The table's name."""
+        return self._name
+
+    @property
+    def grid(self) -> tuple[tuple[float, ...], ...]:
+        """The breakpoints of each axis."""
+        return self._grid
+
+    @property
+    def values(self) -> np.ndarray:
+        """The tabulated values (read-only), of shape ``(len(grid[0]), ...)``."""
+        return self._values
+
+    @property
+    def method(self) -> str:
+        """``"linear"``, ``"pchip"`` or ``"cubic"``."""
+        return self._method
+
+    @property
+    def extrapolate(self) -> str:
+        """``"clamp"`` or ``"linear"``."""
+        return self._extrapolate
+
+    @property
+    def ndim(self) -> int:
+        """The number of independent variables."""
+        return len(self._grid)
+
+    @property
+    def function(self) -> ca.Function:
+        """The table as a CasADi function of scalars ``x0, x1, ...`` (an ``SX`` graph)."""
+        return self._function
+
+    def __repr__(self) -> str:
+        shape = "x".join(str(len(axis)) for axis in self._grid)
+        return (f"Table({self._name!r}, {shape}, method={self._method!r}, "
+                f"extrapolate={self._extrapolate!r})")
+
+    # -- the expression
+
+    def _expression(self, symbols):
+        """The table's value at the scalar symbols: clamped, then continued as asked."""
+        inside = [_clamp(x, axis[0], axis[-1]) for axis, x in zip(self._grid, symbols)]
+        if self._extrapolate == "clamp":
+            return self._inside(inside)
+        # continue as the tangent plane at the nearest grid point: f(c) + ∇f(c)·(x - c)
+        nearest = [ca.SX.sym(f"c{k}") for k in range(self.ndim)]
+        value = self._inside(nearest)
+        tangent = ca.Function("tangent", nearest, [value, ca.gradient(value, ca.vertcat(*nearest))])
+        value, slope = tangent(*inside)
+        return value + ca.dot(slope, ca.vertcat(*symbols) - ca.vertcat(*inside))
+
+    def _inside(self, points):
+        """The interpolant at points inside the grid, folding the last axis first."""
+        folded = ca.DM(self._values.reshape(-1, self._values.shape[-1]))
+        for k in reversed(range(self.ndim)):
+            column = self._fold(folded, self._grid[k], points[k])
+            if k:
+                # back to rows over axis k-1 (numpy C order; CasADi reshapes by columns)
+                count = self._values.shape[k - 1]
+                folded = ca.reshape(column, count, column.numel() // count).T
+            else:
+                folded = column
+        return folded
+
+    def _fold(self, rows, axis, x):
+        """Interpolate every row of ``rows`` (one column per breakpoint of ``axis``) at ``x``."""
+        if self._method == "linear":
+            return ca.mtimes(rows, ca.vertcat(*_hat_weights(axis, x)))
+        value, slope = _hermite_basis(axis, x)
+        if self._method == "cubic":
+            # linear in the data: cardinal weights w = H0 + Sᵀ H1, once per axis
+            weights = ca.vertcat(*value) + ca.mtimes(ca.DM(_spline_slopes(axis).T), ca.vertcat(*slope))
+            return ca.mtimes(rows, weights)
+        slopes = ca.horzcat(*_pchip_slopes(axis, [rows[:, i] for i in range(rows.size2())]))
+        return ca.mtimes(rows, ca.vertcat(*value)) + ca.mtimes(slopes, ca.vertcat(*slope))
+
+    # -- calling it
+
+    def __call__(self, *args):
+        """The table's value at ``args``, one per dimension.
+
+        Parameters
+        ----------
+        *args : float, numpy.ndarray, casadi.SX, casadi.MX or casadi.DM
+            One argument per dimension, in the order of ``grid``. Numbers and arrays
+            broadcast together; CasADi matrices must share one shape (or be scalars).
+
+        Returns
+        -------
+        float, numpy.ndarray or casadi matrix
+            The value, element-wise, of the kind of the arguments.
+        """
+        if len(args) != self.ndim:
+            raise _table_error(self._name, f"takes {self.ndim} argument(s), one per grid axis, "
+                                           f"got {len(args)}; call it as "
+                                           f"{self._name}({', '.join(f'x{k}' for k in range(self.ndim))})")
+        symbolic = [a for a in args if isinstance(a, (ca.SX, ca.MX))]
+        if symbolic or any(isinstance(a, ca.DM) for a in args):
+            return self._call_casadi(args, symbolic)
+        return self._call_numbers(args)
+
+    def _mapped(self, count: int) -> ca.Function:
+        if count not in self._maps:
+            if len(self._maps) > 16:
+                self._maps.clear()
+            self._maps[count] = self._function.map(count)
+        return self._maps[count]
+
+    def _call_casadi(self, args, symbolic):
+        kinds = {type(a) for a in symbolic}
+        if len(kinds) > 1:
+            raise _table_error(self._name, "cannot mix SX and MX arguments; build the model in "
+                                           "one of them")
+        kind = kinds.pop() if kinds else ca.DM
+        matrices = []
+        for k, a in enumerate(args):
+            if not isinstance(a, (ca.SX, ca.MX, ca.DM)):
+                a = self._number(k, a)
+            matrices.append(a if isinstance(a, kind) else kind(a))
+        shapes = {m.shape for m in matrices if m.shape != (1, 1)}
+        if len(shapes) > 1:
+            raise _table_error(self._name, f"arguments have shapes {sorted(shapes)}; give one "
+                                           "shape (or scalars)")
+        if kind is ca.DM:
+            for k, m in enumerate(matrices):
+                self._check_finite(k, np.array(m))
+        if not shapes:
+            return self._function(*matrices)
+        rows, cols = shapes.pop()
+        count = rows * cols
+        flat = [ca.repmat(m, 1, count) if m.shape == (1, 1) else ca.vec(m).T for m in matrices]
+        return ca.reshape(self._mapped(count)(*flat), rows, cols)
+
+    def _number(self, k, a):
+        try:
+            return np.asarray(a, dtype=float)
+        except (TypeError, ValueError):
+            raise _table_error(self._name, f"argument {k} must be a number, an array or a CasADi "
+                                           f"matrix, got {a!r}") from None
+
+    def _check_finite(self, k, a):
+        if not np.all(np.isfinite(a)):
+            raise _table_error(self._name, f"argument {k} holds {a[~np.isfinite(a)].flat[0]}; "
+                                           "a table is evaluated at finite numbers only")
+
+    def _call_numbers(self, args):
+        arrays = [self._number(k, a) for k, a in enumerate(args)]
+        for k, a in enumerate(arrays):
+            self._check_finite(k, a)
+        try:
+            arrays = np.broadcast_arrays(*arrays)
+        except ValueError:
+            raise _table_error(self._name, "argument shapes "
+                                           f"{[a.shape for a in arrays]} do not broadcast together") from None
+        shape = arrays[0].shape
+        if not shape:
+            return float(self._function(*(float(a) for a in arrays)))
+        count = math.prod(shape)
+        if count == 0:
+            return np.zeros(shape)
+        out = self._mapped(count)(*(ca.DM(a.reshape(1, -1)) for a in arrays))
+        return np.array(out).reshape(shape)
