@@ -111,17 +111,6 @@ def _hermite_basis(breakpoints: Sequence[float], x):
     return value, slope
 
 
-def _hat_weights(breakpoints: Sequence[float], x):
-    """Cardinal weights of straight-line interpolation at ``x`` (two are non-zero)."""
-    n = len(breakpoints)
-    indicator, local = _cells(breakpoints, x)
-    weights = [0] * n
-    for m, (on, t) in enumerate(zip(indicator, local)):
-        weights[m] += on * (1 - t)
-        weights[m + 1] += on * t
-    return weights
-
-
 def _secants(breakpoints: Sequence[float]) -> np.ndarray:
     """``D`` with ``D @ y`` the secant slopes ``(y[k+1] - y[k]) / h[k]``."""
     n = len(breakpoints)
@@ -195,6 +184,45 @@ def _clamp(x, low: float, high: float):
     (``fmin``/``fmax`` would halve it there: CasADi splits a tie's derivative.)
     """
     return ca.if_else(x < low, low, ca.if_else(x > high, high, x))
+
+
+def _hermite_coefficients(breakpoints: Sequence[float], values: np.ndarray,
+                          slopes: np.ndarray) -> np.ndarray:
+    """Cell polynomials in the local coordinate ``t`` of cubic Hermite data along axis 0.
+
+    ``values`` and ``slopes`` have the breakpoints on axis 0; the result has the cells on
+    axis 0 and the coefficients of ``1, t, t², t³`` on axis 1 (the Hermite form, expanded).
+    """
+    h = np.diff(breakpoints).reshape((-1,) + (1,) * (values.ndim - 1))
+    y0, y1 = values[:-1], values[1:]
+    s0, s1 = h * slopes[:-1], h * slopes[1:]
+    return np.stack([y0, s0, 3.0 * (y1 - y0) - 2.0 * s0 - s1, 2.0 * (y0 - y1) + s0 + s1], axis=1)
+
+
+def _cell_coefficients(method: str, breakpoints: Sequence[float], values: np.ndarray) -> np.ndarray:
+    """The polynomial of each cell along axis 0 of ``values`` (cells, then coefficients)."""
+    if method == "linear":
+        return np.stack([values[:-1], values[1:] - values[:-1]], axis=1)
+    if method == "cubic":
+        slopes = np.tensordot(_spline_slopes(breakpoints), values, axes=1)
+    else:
+        rows = values.reshape(len(breakpoints), -1).T
+        slopes = np.array(ca.horzcat(*_pchip_slopes(breakpoints, [ca.DM(c) for c in rows.T])))
+        slopes = slopes.T.reshape(values.shape)
+    return _hermite_coefficients(breakpoints, values, slopes)
+
+
+def _horner(coefficients: ca.SX, local: list) -> ca.SX:
+    """The tensor polynomial ``Σ c[a, b, ...] t0^a t1^b ...`` (``coefficients`` in C order)."""
+    order = round(coefficients.numel() ** (1.0 / len(local)))
+    folded = coefficients
+    for t in reversed(local):
+        rows = ca.reshape(folded, order, folded.numel() // order).T   # C order: last index fastest
+        value = rows[:, order - 1]
+        for power in range(order - 2, -1, -1):
+            value = rows[:, power] + t * value
+        folded = value
+    return folded
 
 
 # ----------------------------------------------------------------------------- the table
@@ -319,8 +347,7 @@ class Table:
         data.setflags(write=False)
         self._values = data
         symbols = [ca.SX.sym(f"x{k}") for k in range(len(shape))]
-        label = "table_" + re.sub(r"\W", "_", name)
-        self._function = ca.Function(label, symbols, [self._expression(symbols)],
+        self._function = ca.Function(self._function_name(), symbols, [self._expression(symbols)],
                                      [f"x{k}" for k in range(len(shape))], ["value"])
         self._maps: dict[int, ca.Function] = {}
 
@@ -371,20 +398,72 @@ class Table:
     def _expression(self, symbols):
         """The table's value at the scalar symbols: clamped, then continued as asked."""
         inside = [_clamp(x, axis[0], axis[-1]) for axis, x in zip(self._grid, symbols)]
+        evaluate = self._folded if self._method == "pchip" and self.ndim > 1 else self._piecewise
         if self._extrapolate == "clamp":
-            return self._inside(inside)
+            return evaluate(inside)
         # continue as the tangent plane at the nearest grid point: f(c) + ∇f(c)·(x - c)
         nearest = [ca.SX.sym(f"c{k}") for k in range(self.ndim)]
-        value = self._inside(nearest)
+        value = evaluate(nearest)
         tangent = ca.Function("tangent", nearest, [value, ca.gradient(value, ca.vertcat(*nearest))])
         value, slope = tangent(*inside)
         return value + ca.dot(slope, ca.vertcat(*symbols) - ca.vertcat(*inside))
 
-    def _inside(self, points):
-        """The interpolant at points inside the grid, folding the last axis first."""
+    def _piecewise(self, points):
+        """A tensor product of fixed cell polynomials (straight lines, the spline, 1-D pchip).
+
+        The cell along each axis is the count of interior breakpoints at or left of the
+        argument (comparisons: piecewise constant, structurally non-differentiable, so
+        CasADi never differentiates what they select); a CasADi linear interpolant,
+        evaluated at the cell's integer number, looks up the cell's polynomial
+        coefficients, left ends and inverse widths (its weights are exactly 0 and 1) and
+        enters the SX graph as a call. The local coordinates ``t_k = (x_k - x_m) / h_m``
+        and the polynomial are SX arithmetic, so every derivative is exact.
+        """
+        cell, stride = 0, 1
+        for k in reversed(range(self.ndim)):
+            axis = self._grid[k]
+            cell += stride * sum(points[k] >= breakpoint for breakpoint in axis[1:-1])
+            stride *= len(axis) - 1
+        found = self._look_up()(cell)
+        width = found.numel() - 2 * self.ndim
+        local = [(x - found[width + 2 * k]) * found[width + 2 * k + 1] for k, x in enumerate(points)]
+        return _horner(found[:width], local)
+
+    def _look_up(self) -> ca.Function:
+        """The cell look-up: each cell's coefficients (C order), then per axis x_m and 1/h_m."""
+        data = self._values
+        for k, axis in enumerate(self._grid):       # cells and coefficients along axis k
+            data = np.moveaxis(_cell_coefficients(self._method, axis, np.moveaxis(data, 2 * k, 0)),
+                               (0, 1), (2 * k, 2 * k + 1))
+        cells = [len(a) - 1 for a in self._grid]
+        # (cell_0, c_0, cell_1, c_1, ...) -> (cells, coefficients), both in C order
+        data = data.transpose([2 * k for k in range(self.ndim)] + [2 * k + 1 for k in range(self.ndim)])
+        coefficients = data.reshape(math.prod(cells), -1)
+        where = np.meshgrid(*(np.arange(n) for n in cells), indexing="ij")
+        ends = [np.stack([np.asarray(a)[i.ravel()], 1.0 / np.diff(a)[i.ravel()]], axis=1)
+                for a, i in zip(self._grid, where)]
+        table = np.hstack([coefficients, *ends])
+        if table.shape[0] == 1:                     # an interpolant needs two grid points
+            table = np.vstack([table, table])
+        numbers = np.arange(table.shape[0], dtype=float)
+        return ca.interpolant(f"{self._function_name()}_cells", "linear", [list(numbers)],
+                              table.T.ravel(order="F"), {"lookup_mode": ["exact"]})
+
+    def _function_name(self) -> str:
+        return "table_" + re.sub(r"\W", "_", self._name)
+
+    def _folded(self, points):
+        """Pchip in several dimensions: axis by axis, the last first, as scipy does.
+
+        After the first fold the data are values at the query, so the node slopes are
+        computed symbolically (the expression grows with the number of data).
+        """
         folded = ca.DM(self._values.reshape(-1, self._values.shape[-1]))
         for k in reversed(range(self.ndim)):
-            column = self._fold(folded, self._grid[k], points[k])
+            axis = self._grid[k]
+            value, slope = _hermite_basis(axis, points[k])
+            slopes = ca.horzcat(*_pchip_slopes(axis, [folded[:, i] for i in range(folded.size2())]))
+            column = ca.mtimes(folded, ca.vertcat(*value)) + ca.mtimes(slopes, ca.vertcat(*slope))
             if k:
                 # back to rows over axis k-1 (numpy C order; CasADi reshapes by columns)
                 count = self._values.shape[k - 1]
@@ -392,18 +471,6 @@ class Table:
             else:
                 folded = column
         return folded
-
-    def _fold(self, rows, axis, x):
-        """Interpolate every row of ``rows`` (one column per breakpoint of ``axis``) at ``x``."""
-        if self._method == "linear":
-            return ca.mtimes(rows, ca.vertcat(*_hat_weights(axis, x)))
-        value, slope = _hermite_basis(axis, x)
-        if self._method == "cubic":
-            # linear in the data: cardinal weights w = H0 + Sᵀ H1, once per axis
-            weights = ca.vertcat(*value) + ca.mtimes(ca.DM(_spline_slopes(axis).T), ca.vertcat(*slope))
-            return ca.mtimes(rows, weights)
-        slopes = ca.horzcat(*_pchip_slopes(axis, [rows[:, i] for i in range(rows.size2())]))
-        return ca.mtimes(rows, ca.vertcat(*value)) + ca.mtimes(slopes, ca.vertcat(*slope))
 
     # -- calling it
 
