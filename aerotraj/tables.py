@@ -57,6 +57,7 @@ slope for the cubic), with the value and the slope continuous across the face.
 
 from __future__ import annotations
 
+import functools
 import math
 import numbers
 import re
@@ -387,6 +388,20 @@ class Table:
     def function(self) -> ca.Function:
         """The table as a CasADi function of scalars ``x0, x1, ...`` (an ``SX`` graph)."""
         return self._function
+
+    def _key(self):
+        return (self._name, self._grid, self._values.tobytes(), self._method, self._extrapolate)
+
+    def __eq__(self, other) -> bool:
+        return isinstance(other, Table) and self._key() == other._key()
+
+    def __hash__(self) -> int:
+        return hash(self._key())
+
+    def __reduce__(self):
+        # rebuilt from its data (a worker process gets the same table, not CasADi objects)
+        return functools.partial(Table, method=self._method, extrapolate=self._extrapolate), \
+            (self._name, [list(axis) for axis in self._grid], self._values.tolist())
 
     def __repr__(self) -> str:
         shape = "x".join(str(len(axis)) for axis in self._grid)

@@ -35,6 +35,24 @@ the reference (α = 0), the derivative model's drag ``CD0`` and slope ``CD_alpha
 that breaks this is rejected with the consistent values. Trim bounds the thrust control
 by the thrust available at its altitude (:mod:`aerotraj.trim`).
 
+Tabulated coefficients
+----------------------
+Every entry of ``coefficients`` is a number or a table over one to four flight
+variables, ``{"table": {"over": ["alpha", "mach"], "breakpoints": [[...], [...]],
+"values": [[...], ...], "method": "cubic", "extrapolate": "clamp"}}``: an
+:class:`aerotraj.tables.Table` (:class:`TabulatedCoefficient`) whose value at the flight
+replaces the number in the coefficient model, its term keeping its factor (``CL0`` as a
+table over ``alpha`` is a whole lift curve, with ``CL_alpha`` 0; ``CL_alpha`` as a table
+over ``mach`` still multiplies α). ``values`` is indexed like the breakpoints
+(``values[i][j]`` belongs to ``(breakpoints[0][i], breakpoints[1][j])``); the loader
+checks its shape, the breakpoints' order and count, and names the field
+(``coefficients.CL0.table.values``) of anything wrong. The variables and their units are
+in the table after the fields. ``mach`` uses the speed of sound of the US Standard
+Atmosphere 1976 at the altitude ``h = -z_f``, whatever the density mode, so the model
+then keeps the altitude within that atmosphere's range. The drag-polar check evaluates
+the tables at the reference flight (α = β = 0, the reference altitude and its Mach
+number, controls and rates 0).
+
 Defaults
 --------
 Nothing is defaulted silently except the documented cases: a coefficient missing from
@@ -59,14 +77,22 @@ import types
 from collections.abc import Mapping
 from pathlib import Path
 
+import casadi as ca
+import numpy as np
+
+from .. import atmosphere
+from ..tables import Table, TableError
+
 __all__ = [
     "COEFFICIENT_NAMES",
     "SCHEMA",
     "SCHEMA_PATH",
+    "TABLE_VARIABLES",
     "AircraftData",
     "AircraftDataError",
     "Limits",
     "Performance",
+    "TabulatedCoefficient",
     "builtin_aircraft",
     "inertia_in_body_axes",
     "inertia_in_stability_axes",
@@ -105,6 +131,9 @@ _SPEC = {"g": _PROPS["g"], **{field: _PROPS[section]["properties"][key]
                               for section, keys in _SECTIONS.items() for key, field in keys}}
 _POSITIVE = tuple(field for field, spec in _SPEC.items() if spec.get("exclusiveMinimum") == 0)
 _LIMIT_SPEC = _PROPS["limits"]["properties"]
+_TABLE_SPEC = SCHEMA["$defs"]["table"]["properties"]["table"]["properties"]
+#: The flight variables a tabulated coefficient may be over (the schema's ``$defs/table_variables``).
+TABLE_VARIABLES = tuple(SCHEMA["$defs"]["table_variables"]["enum"])
 _PERF_SPEC = _PROPS["performance"]["properties"]
 #: Relative tolerance of the drag polar's agreement with CD0 and CD_alpha at the reference.
 POLAR_TOLERANCE = 0.005
@@ -127,20 +156,38 @@ def _field_table() -> str:
                 default = f"{default:.6g}" + (f" ({math.degrees(default):.4g}°)" if unit == "rad" else "")
             default = f"(default {'null' if default is None else default})" if "default" in spec else ""
             if key == "coefficients":
-                unit, text = "per rad", "stability derivatives: " + ", ".join(spec["properties"])
+                unit, text = "per rad", ("stability derivatives, each a number or a table over flight "
+                                         "variables (below): " + ", ".join(spec["properties"]))
             else:
                 text = spec.get("description", "")
             text = " ".join(t for t in (text, default) if t).replace("|", "\\|")    # not a substitution
             rows.append((f"``{path}``", unit, text))
 
     walk(_PROPS, "")
-    widths = [max(len(r[i]) for r in rows + [("field", "units", "meaning")]) for i in range(3)]
+    return _rst_table(("field", "units", "meaning"), rows)
+
+
+def _rst_table(header, rows) -> str:
+    """``rows`` under ``header`` as a reStructuredText simple table."""
+    widths = [max(len(r[i]) for r in [header, *rows]) for i in range(len(header))]
     rule = "  ".join("=" * w for w in widths)
     line = lambda r: "  ".join(c.ljust(w) for c, w in zip(r, widths)).rstrip()
-    return "\n".join(["", rule, line(("field", "units", "meaning")), rule, *map(line, rows), rule, ""])
+    return "\n".join(["", rule, line(header), rule, *map(line, rows), rule, ""])
 
 
-__doc__ += _field_table()
+def _table_form() -> str:
+    """The schema's table form and its variables as reStructuredText (after the field table)."""
+    keys = [(f"``table.{key}``", spec.get("description", "")
+             + (f" (default {spec['default']})" if "default" in spec else ""))
+            for key, spec in _TABLE_SPEC.items()]
+    variables = SCHEMA["$defs"]["table_variables"]["x-variables"]
+    units = [(f"``{name}``", " / ".join(dict.fromkeys(u for u in spec["x-units"].values() if u)) or "—",
+              spec["description"]) for name, spec in variables.items()]
+    return ("\nThe table form of a coefficient:\n" + _rst_table(("key", "meaning"), keys)
+            + "\nThe variables of ``table.over``:\n" + _rst_table(("variable", "units", "meaning"), units))
+
+
+__doc__ += _field_table() + _table_form()
 
 
 class AircraftDataError(ValueError):
@@ -200,6 +247,106 @@ def _choice(value, allowed, path: str, origin: str) -> str:
         raise AircraftDataError(origin, path, f"got {value!r}; use one of "
                                 + ", ".join(repr(a) for a in allowed))
     return value
+
+
+@dataclasses.dataclass(frozen=True)
+class TabulatedCoefficient:
+    """A coefficient of a data file given as a table over flight variables.
+
+    Parameters
+    ----------
+    over : tuple of str
+        The variables of :data:`TABLE_VARIABLES` the table is over, in its axes' order.
+    table : aerotraj.tables.Table
+        The table (named by the field, ``coefficients.CL0``).
+    """
+
+    over: tuple[str, ...]
+    table: Table
+
+    def at(self, flight: Mapping):
+        """The coefficient at the flight's variables.
+
+        Parameters
+        ----------
+        flight : Mapping
+            A value (number or CasADi expression) for each variable of :attr:`over`.
+
+        Returns
+        -------
+        float or casadi expression
+        """
+        return self.table(*(flight[name] for name in self.over))
+
+
+def _nested_numbers(value, path: str, origin: str) -> np.ndarray:
+    """Nested JSON lists of numbers as a rectangular array, or an error naming the entry."""
+    if not isinstance(value, list):
+        return np.float64(_number(value, path, origin))
+    if not value:
+        raise AircraftDataError(origin, path, "an empty list; give one value per breakpoint")
+    items = [_nested_numbers(item, f"{path}[{i}]", origin) for i, item in enumerate(value)]
+    shapes = [np.shape(item) for item in items]
+    if len(set(shapes)) > 1:
+        odd = next(i for i, shape in enumerate(shapes) if shape != shapes[0])
+        raise AircraftDataError(origin, f"{path}[{odd}]", f"has shape {shapes[odd]} but {path}[0] has "
+                                f"{shapes[0]}; every row holds one value per breakpoint")
+    return np.array(items)
+
+
+def _tabulated(entry: Mapping, path: str, origin: str) -> TabulatedCoefficient:
+    """A coefficient's ``{"table": {...}}`` form, checked field by field."""
+    _check_keys(entry, ("table",), ("table",), path, origin)
+    where = f"{path}.table"
+    spec = entry["table"]
+    _check_keys(spec, tuple(_TABLE_SPEC), ("over", "breakpoints", "values"), where, origin)
+    over = spec["over"]
+    if not isinstance(over, list) or not 1 <= len(over) <= 4:
+        raise AircraftDataError(origin, f"{where}.over", f"expected a list of 1 to 4 of "
+                                f"{', '.join(TABLE_VARIABLES)}, got {over!r}")
+    for name in over:
+        _choice(name, TABLE_VARIABLES, f"{where}.over", origin)
+    if len(set(over)) != len(over):
+        raise AircraftDataError(origin, f"{where}.over", f"lists a variable twice: {over!r}")
+    breakpoints = spec["breakpoints"]
+    if not isinstance(breakpoints, list) or len(breakpoints) != len(over):
+        raise AircraftDataError(origin, f"{where}.breakpoints", f"expected {len(over)} list(s) of "
+                                f"breakpoints, one per variable of over ({', '.join(over)}), got {breakpoints!r}")
+    grid = []
+    for k, axis in enumerate(breakpoints):
+        if not isinstance(axis, list):
+            raise AircraftDataError(origin, f"{where}.breakpoints[{k}]", f"expected a list of "
+                                    f"breakpoints of {over[k]}, got {axis!r}")
+        grid.append([_number(v, f"{where}.breakpoints[{k}][{i}]", origin) for i, v in enumerate(axis)])
+    values = _nested_numbers(spec["values"], f"{where}.values", origin)
+    shape = tuple(len(axis) for axis in grid)
+    if values.shape != shape:
+        counts = " x ".join(f"{n} {name}" for n, name in zip(shape, over))
+        raise AircraftDataError(origin, f"{where}.values", f"has shape {values.shape} but the "
+                                f"breakpoints' is {shape} ({counts}); values[i][j] belongs to "
+                                "(breakpoints[0][i], breakpoints[1][j])")
+    method = _choice(spec.get("method", _TABLE_SPEC["method"]["default"]),
+                     tuple(_TABLE_SPEC["method"]["enum"]), f"{where}.method", origin)
+    extrapolate = _choice(spec.get("extrapolate", _TABLE_SPEC["extrapolate"]["default"]),
+                          tuple(_TABLE_SPEC["extrapolate"]["enum"]), f"{where}.extrapolate", origin)
+    try:
+        table = Table(path, grid, values, method=method, extrapolate=extrapolate)
+    except TableError as err:      # the order or the count of breakpoints (the rest is checked)
+        raise AircraftDataError(origin, f"{where}.breakpoints", str(err)) from None
+    return TabulatedCoefficient(tuple(over), table)
+
+
+def _coefficient(value, path: str, origin: str):
+    """A coefficient: a number, or a table (a file's mapping or a TabulatedCoefficient)."""
+    if isinstance(value, TabulatedCoefficient):
+        return value
+    if isinstance(value, Mapping):
+        return _tabulated(value, path, origin)
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise AircraftDataError(origin, path, f"expected a number or a table "
+                                '({"table": {"over": [...], "breakpoints": [...], "values": [...]}}), '
+                                f"got {value!r}")
+    return _number(value, path, origin)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -406,9 +553,11 @@ class AircraftData:
         [ft or m] of the reference flight.
     thrust_speed_exponent : float
         ``T_x = T (V/V_ref)**thrust_speed_exponent``: 0 constant thrust, -1 constant power.
-    coefficients : Mapping[str, float]
-        Stability derivatives (per rad); keys from :data:`COEFFICIENT_NAMES`. Stored as
-        a read-only mapping of *all* the names, missing ones 0.0.
+    coefficients : Mapping[str, float or TabulatedCoefficient]
+        Stability derivatives (per rad); keys from :data:`COEFFICIENT_NAMES`; each a
+        number or a table (a file's ``{"table": ...}`` mapping or a
+        :class:`TabulatedCoefficient`). Stored as a read-only mapping of *all* the names,
+        missing ones 0.0.
     sideslip : {"experimental", "analytic"}
         beta = asin(v/V), or beta = atan(v/u).
     limits : Limits
@@ -469,8 +618,8 @@ class AircraftData:
                 f"|Ixz| must be less than sqrt(Ixx*Izz) = {math.sqrt(self.Ixx * self.Izz):g}")
         _check_triangle(origin, self.Ixx, self.Iyy, self.Izz, self.Ixz)
         _check_keys(self.coefficients, COEFFICIENT_NAMES, (), "coefficients", origin)
-        coefficients = {name: _number(self.coefficients.get(name, _COEFFICIENT_SPEC[name]["default"]),
-                                      f"coefficients.{name}", origin) for name in COEFFICIENT_NAMES}
+        coefficients = {name: _coefficient(self.coefficients.get(name, _COEFFICIENT_SPEC[name]["default"]),
+                                           f"coefficients.{name}", origin) for name in COEFFICIENT_NAMES}
         object.__setattr__(self, "coefficients", types.MappingProxyType(coefficients))
         if not isinstance(self.limits, Limits):
             raise AircraftDataError(origin, "limits", f"expected a Limits, got {self.limits!r}")
@@ -480,21 +629,44 @@ class AircraftData:
         self._check_polar()
 
     def _check_polar(self):
-        """The polar along CL = CL0 + CL_alpha α must give CD0 and CD_alpha at α = 0."""
-        perf, c = self.performance, self.coefficients
+        """The polar along the static lift line must give CD and its α-slope at α = 0.
+
+        The line is ``CL = CL0 + CL_alpha α``, the drag ``CD0 + CD_alpha α + CD_alpha2 α²``,
+        each coefficient at the reference flight (tables evaluated there); with numbers
+        the conditions are ``CD0_polar + k CL0² = CD0`` and ``2 k CL0 CL_alpha = CD_alpha``.
+        """
+        perf = self.performance
         if perf.k is None:
             return
-        CD_ref = perf.CD0 + perf.k * c["CL0"] ** 2
-        slope = 2.0 * perf.k * c["CL0"] * c["CL_alpha"]
-        for name, polar, derivative in (("CD0", CD_ref, c["CD0"]), ("CD_alpha", slope, c["CD_alpha"])):
+        CL, CL_slope, CD, CD_slope = self._reference_line()
+        for name, polar, derivative in (("CD0", perf.CD0 + perf.k * CL**2, CD),
+                                        ("CD_alpha", 2.0 * perf.k * CL * CL_slope, CD_slope)):
             if abs(polar - derivative) > POLAR_TOLERANCE * max(abs(derivative), 1e-3):
-                k = c["CD_alpha"] / (2.0 * c["CL0"] * c["CL_alpha"]) if c["CL0"] * c["CL_alpha"] else math.nan
+                k = CD_slope / (2.0 * CL * CL_slope) if CL * CL_slope else math.nan
                 raise AircraftDataError(
                     self.origin, "performance.drag_polar",
                     f"inconsistent with the derivatives at the reference flight: the polar gives "
                     f"{name} = {polar:.6g} along CL = CL0 + CL_alpha α, the coefficients "
                     f"{name} = {derivative:.6g} (tolerance {POLAR_TOLERANCE:.1%}); the polar "
-                    f"matching them is k = {k:.6g}, CD0 = {c['CD0'] - k * c['CL0'] ** 2:.6g}")
+                    f"matching them is k = {k:.6g}, CD0 = {CD - k * CL ** 2:.6g}")
+
+    def _reference_line(self) -> tuple[float, float, float, float]:
+        """CL, dCL/dα, CD, dCD/dα of the static lift line at α = 0 of the reference flight."""
+        alpha = ca.SX.sym("alpha")
+        flight = {name: 0.0 for name in TABLE_VARIABLES}
+        flight.update(alpha=alpha, h=self.h)
+        c = self.coefficients
+        if any(isinstance(v, TabulatedCoefficient) and "mach" in v.over for v in c.values()):
+            try:
+                flight["mach"] = self.V / atmosphere.standard_atmosphere(self.h, self.units).a
+            except ValueError as err:
+                raise AircraftDataError(self.origin, "reference.h", f"a table over mach needs the "
+                                        f"reference altitude in the US 1976 atmosphere: {err}") from None
+        value = {name: v.at(flight) if isinstance(v, TabulatedCoefficient) else v for name, v in c.items()}
+        CL = value["CL0"] + value["CL_alpha"] * alpha
+        CD = value["CD0"] + value["CD_alpha"] * alpha + value["CD_alpha2"] * alpha**2
+        line = ca.Function("line", [alpha], [CL, ca.jacobian(CL, alpha), CD, ca.jacobian(CD, alpha)])
+        return tuple(float(v) for v in line(0.0))
 
     def thrust_available(self, rho):
         """Largest thrust control ``T_max (ρ/ρ_ref)^m`` [lbf or N] at density ρ; inf without data.

@@ -25,6 +25,14 @@ and the body-axis force and moment about the CG are ::
 with the thrust along x_b through the CG, ``T_x = T (V/V_ref)^k`` (k the file's
 ``thrust.speed_exponent``: 0 constant thrust, −1 constant power).
 
+A coefficient given as a table (:class:`~aerotraj.aero.aircraft_data.TabulatedCoefficient`)
+takes, in its place, its table's value at the flight: α, β, the Mach number
+``V / a(h)`` (speed of sound of the US Standard Atmosphere 1976 at ``h = −z_f``), the
+altitude ``h``, the controls ``de, da, dr, T`` or the body rates ``p, q, r``; the term
+keeps its factor. The tables are CasADi expressions like the rest of the model, so
+simulation, trim, optimisation and linearization see them unchanged and differentiate
+them exactly.
+
 The α̇ terms (downwash lag, Phillips 7.5.5) make the force depend on the accelerations
 u̇ and ẇ; they are written with the placeholders of :attr:`FlightState.alpha_dot`, and
 the model assembly (:func:`aerotraj.models.assemble.assemble`) solves the resulting
@@ -37,7 +45,7 @@ import casadi as ca
 
 from .. import atmosphere
 from ..model import Guard, Var
-from .aircraft_data import AircraftData
+from .aircraft_data import AircraftData, TabulatedCoefficient
 from .base import FlightState, ForceModel
 
 __all__ = ["StabilityDerivatives", "DENSITY_MODES"]
@@ -99,6 +107,18 @@ class StabilityDerivatives(ForceModel):
         )
         self.parameters = ((Var("rho", "slug/ft^3", "air density", data.rho),)
                            if density == "constant" else ())
+        self._tables_over = frozenset(name for value in data.coefficients.values()
+                                      if isinstance(value, TabulatedCoefficient) for name in value.over)
+
+    def _flight_variable(self, s: FlightState, name: str) -> ca.SX:
+        """The flight variable ``name`` of a table (:data:`~aerotraj.aero.aircraft_data.TABLE_VARIABLES`)."""
+        if name == "mach":
+            return s.V / atmosphere.standard_atmosphere(s.height, self.data.units, smooth=True).a
+        if name in ("alpha", "beta"):
+            return getattr(s, name)
+        if name == "h":
+            return s.height
+        return s.u[name] if name in s.u else s.x[name]
 
     # -- the coefficient model -------------------------------------------------------------
     def rho(self, s: FlightState) -> ca.SX:
@@ -124,7 +144,10 @@ class StabilityDerivatives(ForceModel):
         s : FlightState
             The symbols of the flight (states, controls, parameters, V, α, β, ...).
         """
-        d, c = self.data, self.data.coefficients
+        d = self.data
+        flight = {name: self._flight_variable(s, name) for name in sorted(self._tables_over)}
+        c = {name: value.at(flight) if isinstance(value, TabulatedCoefficient) else value
+             for name, value in d.coefficients.items()}
         V, alpha, beta = s.V, s.alpha, s.beta
         u_hat = (V - d.V) / d.V
         p_hat = s.x["p"] * d.b / (2 * V)
@@ -219,12 +242,14 @@ class StabilityDerivatives(ForceModel):
         guards = [Guard("airspeed_xz", u**2 + w**2 - MIN_SPEED_SQUARED,
                         "the stability-derivative model needs u² + w² > 0 (α, α̇ and the "
                         "non-dimensional rates divide by the airspeed): give a positive airspeed")]
-        if self.density == "atmosphere":
+        if self.density == "atmosphere" or "mach" in self._tables_over:
             scale = 1.0 if self.data.units == "si" else atmosphere.FT
             lo, hi = atmosphere.H_MIN / scale, atmosphere.H_MAX / scale
             unit = "m" if self.data.units == "si" else "ft"
             text = (f"the altitude h = -z_f must lie in [{lo:g}, {hi:g}] {unit}, the range of the "
-                    f"US Standard Atmosphere 1976; use density='constant' outside it")
+                    "US Standard Atmosphere 1976"
+                    + ("; use density='constant' outside it" if self.density == "atmosphere"
+                       else " (a coefficient is tabulated over mach)"))
             guards += [Guard("atmosphere_floor", s.height - lo, text),
                        Guard("atmosphere_ceiling", hi - s.height, text)]
         return guards
