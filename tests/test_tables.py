@@ -365,3 +365,15 @@ def test_bad_calls_are_refused_naming_the_table(arguments, message):
 def test_name_must_be_a_string():
     with pytest.raises(TableError, match="non-empty string"):
         Table("", [[0, 1]], [0, 1], method="linear")
+
+
+def test_the_tabulated_data_page_runs():
+    """Each code block of docs/guide/tables.rst runs as written (its asserts included)."""
+    from pathlib import Path
+
+    from test_guide_examples import code_blocks
+    page = Path(__file__).resolve().parents[1] / "docs" / "guide" / "tables.rst"
+    blocks = code_blocks(page.read_text(encoding="utf-8"))
+    assert len(blocks) == 2
+    for block in blocks:
+        exec(compile(block, str(page), "exec"), {"__name__": "guide"})
