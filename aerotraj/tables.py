@@ -38,12 +38,17 @@ product, as scipy's ``RegularGridInterpolator``): the last axis is interpolated 
 every index of the others, then the next axis on the folded values, down to the first.
 Pchip slopes depend non-linearly on the data, so after the first fold they are computed
 symbolically from the folded values, exactly as ``RegularGridInterpolator(method="pchip")``
-does with numbers.
+does with numbers; a node's slope needs only its neighbours, so a cell needs the values
+at the breakpoints ``m-1 .. m+2`` of each axis.
 
-A cell is chosen by comparisons with the breakpoints (indicators that are piecewise
-constant, with zero derivative), so the expression has one branch per cell and every
-derivative CasADi takes of it is exact; the expression grows with the number of data,
-not with their product over branches.
+Evaluation: the cell is the count, per axis, of interior breakpoints at or left of the
+argument (comparisons: piecewise constant and structurally non-differentiable); a
+``casadi.interpolant`` evaluated at the cell's integer number (weights exactly 0 and 1)
+looks up what the cell needs (its polynomial coefficients, or for multi-dimensional
+pchip its stencil's cell polynomials along the last axis), and enters the SX graph as a
+call; the local coordinates and the polynomial are SX arithmetic. So the expression
+stays small whatever the size of the table, and every derivative CasADi takes of it is
+exact.
 
 Outside the grid
 ----------------
@@ -80,36 +85,6 @@ class TableError(ValueError):
 
 
 # ----------------------------------------------------------------------------- one axis
-
-
-def _cells(breakpoints: Sequence[float], x):
-    """Indicator (1 on the cell holding ``x``, else 0) and local coordinate of each cell.
-
-    ``x`` lies inside the axis (it has been clamped). A breakpoint belongs to the cell on
-    its right, the last breakpoint to the last cell, so exactly one indicator is 1.
-    """
-    n = len(breakpoints)
-    at_or_right = [x >= breakpoints[m] for m in range(1, n - 1)]
-    steps = [1] + at_or_right + [0]
-    indicator = [steps[m] - steps[m + 1] for m in range(n - 1)]
-    local = [(x - breakpoints[m]) / (breakpoints[m + 1] - breakpoints[m]) for m in range(n - 1)]
-    return indicator, local
-
-
-def _hermite_basis(breakpoints: Sequence[float], x):
-    """Value and slope basis of the cubic Hermite form at ``x``: ``f = Σ y_i H0_i + s_i H1_i``."""
-    n = len(breakpoints)
-    indicator, local = _cells(breakpoints, x)
-    value = [0] * n
-    slope = [0] * n
-    for m, (on, t) in enumerate(zip(indicator, local)):
-        width = breakpoints[m + 1] - breakpoints[m]
-        rest = 1 - t
-        value[m] += on * ((1 + 2 * t) * rest * rest)
-        slope[m] += on * (width * t * rest * rest)
-        value[m + 1] += on * (t * t * (3 - 2 * t))
-        slope[m + 1] -= on * (width * t * t * rest)
-    return value, slope
 
 
 def _secants(breakpoints: Sequence[float]) -> np.ndarray:
@@ -159,19 +134,26 @@ def _pchip_slopes(breakpoints: Sequence[float], y: list) -> list:
     secant = [(y[k + 1] - y[k]) / h[k] for k in range(n - 1)]
     slopes = [None] * n
     for k in range(1, n - 1):
-        left, right = secant[k - 1], secant[k]
-        monotone = ca.logic_and(ca.sign(left) == ca.sign(right), left != 0)
-        w1, w2 = 2.0 * h[k] + h[k - 1], h[k] + 2.0 * h[k - 1]
-        safe_left = ca.if_else(monotone, left, 1.0)
-        safe_right = ca.if_else(monotone, right, 1.0)
-        mean = (w1 + w2) / (w1 / safe_left + w2 / safe_right)
-        slopes[k] = ca.if_else(monotone, mean, 0.0)
+        slopes[k] = _pchip_interior(h[k - 1], h[k], secant[k - 1], secant[k])
     slopes[0] = _pchip_end(h[0], h[1], secant[0], secant[1])
     slopes[-1] = _pchip_end(h[-1], h[-2], secant[-1], secant[-2])
     return slopes
 
 
-def _pchip_end(h0: float, h1: float, m0, m1):
+def _pchip_interior(h_left, h_right, left, right):
+    """Interior node slope of pchip: the weighted harmonic mean of the two secants, or 0.
+
+    Zero where the secants differ in sign or one is zero (a local extremum or a flat);
+    the widths may be numbers or symbols.
+    """
+    monotone = ca.logic_and(ca.sign(left) == ca.sign(right), left != 0)
+    w1, w2 = 2.0 * h_right + h_left, h_right + 2.0 * h_left
+    safe_left = ca.if_else(monotone, left, 1.0)
+    safe_right = ca.if_else(monotone, right, 1.0)
+    return ca.if_else(monotone, (w1 + w2) / (w1 / safe_left + w2 / safe_right), 0.0)
+
+
+def _pchip_end(h0, h1, m0, m1):
     """End slope of pchip: the three-point estimate, kept the secant's sign and ≤ 3 secants."""
     slope = ((2.0 * h0 + h1) * m0 - h0 * m1) / (h0 + h1)
     flips = ca.sign(slope) != ca.sign(m0)
@@ -413,7 +395,7 @@ class Table:
     def _expression(self, symbols):
         """The table's value at the scalar symbols: clamped, then continued as asked."""
         inside = [_clamp(x, axis[0], axis[-1]) for axis, x in zip(self._grid, symbols)]
-        evaluate = self._folded if self._method == "pchip" and self.ndim > 1 else self._piecewise
+        evaluate = self._stencils if self._method == "pchip" and self.ndim > 1 else self._piecewise
         if self._extrapolate == "clamp":
             return evaluate(inside)
         # continue as the tangent plane at the nearest grid point: f(c) + ∇f(c)·(x - c)
@@ -434,57 +416,114 @@ class Table:
         enters the SX graph as a call. The local coordinates ``t_k = (x_k - x_m) / h_m``
         and the polynomial are SX arithmetic, so every derivative is exact.
         """
-        cell, stride = 0, 1
-        for k in reversed(range(self.ndim)):
-            axis = self._grid[k]
-            cell += stride * sum(points[k] >= breakpoint for breakpoint in axis[1:-1])
-            stride *= len(axis) - 1
-        found = self._look_up()(cell)
+        found = self._look_up()(self._cell(points))
         width = found.numel() - 2 * self.ndim
         local = [(x - found[width + 2 * k]) * found[width + 2 * k + 1] for k, x in enumerate(points)]
         return _horner(found[:width], local)
 
     def _look_up(self) -> ca.Function:
-        """The cell look-up: each cell's coefficients (C order), then per axis x_m and 1/h_m."""
-        data = self._values
-        for k, axis in enumerate(self._grid):       # cells and coefficients along axis k
-            data = np.moveaxis(_cell_coefficients(self._method, axis, np.moveaxis(data, 2 * k, 0)),
-                               (0, 1), (2 * k, 2 * k + 1))
+        """The cell look-up: per cell, its polynomial data, then per axis x_m and 1/h_m.
+
+        The polynomial data are the tensor coefficients (C order) of the cell, or for
+        pchip in several dimensions the last axis's cell polynomials of the cell's
+        stencil rows followed (after x_m, 1/h_m) by ``h_{m-1}, h_m, h_{m+1}``, *first*,
+        *last* of each other axis (see :meth:`_stencils`).
+        """
         cells = [len(a) - 1 for a in self._grid]
-        # (cell_0, c_0, cell_1, c_1, ...) -> (cells, coefficients), both in C order
-        data = data.transpose([2 * k for k in range(self.ndim)] + [2 * k + 1 for k in range(self.ndim)])
-        coefficients = data.reshape(math.prod(cells), -1)
-        where = np.meshgrid(*(np.arange(n) for n in cells), indexing="ij")
-        ends = [np.stack([np.asarray(a)[i.ravel()], 1.0 / np.diff(a)[i.ravel()]], axis=1)
-                for a, i in zip(self._grid, where)]
-        table = np.hstack([coefficients, *ends])
+        where = [i.ravel() for i in np.meshgrid(*(np.arange(n) for n in cells), indexing="ij")]
+        ends = [np.stack([np.asarray(a)[i], 1.0 / np.diff(a)[i]], axis=1) for a, i in zip(self._grid, where)]
+        if self._method == "pchip" and self.ndim > 1:
+            parts = [self._stencil_polynomials(), *ends]
+            for axis, i in zip(self._grid[:-1], where):
+                h = np.concatenate([[1.0], np.diff(axis), [1.0]])      # 1.0: no cell there (unused)
+                parts.append(np.stack([h[i], h[i + 1], h[i + 2], i == 0, i == len(axis) - 2], axis=1))
+        else:
+            data = self._values
+            for k, axis in enumerate(self._grid):       # cells and coefficients along axis k
+                data = np.moveaxis(_cell_coefficients(self._method, axis, np.moveaxis(data, 2 * k, 0)),
+                                   (0, 1), (2 * k, 2 * k + 1))
+            # (cell_0, c_0, cell_1, c_1, ...) -> (cells, coefficients), both in C order
+            data = data.transpose([2 * k for k in range(self.ndim)] + [2 * k + 1 for k in range(self.ndim)])
+            parts = [data.reshape(math.prod(cells), -1), *ends]
+        table = np.hstack([np.asarray(part, dtype=float) for part in parts])
         if table.shape[0] == 1:                     # an interpolant needs two grid points
             table = np.vstack([table, table])
         numbers = np.arange(table.shape[0], dtype=float)
         return ca.interpolant(f"{self._function_name()}_cells", "linear", [list(numbers)],
                               table.T.ravel(order="F"), {"lookup_mode": ["exact"]})
 
+    def _stencil_polynomials(self) -> np.ndarray:
+        """Per cell, the last axis's pchip cell polynomials of its ``4^(d-1)`` stencil rows.
+
+        A row of the stencil is a choice of breakpoint ``m-1 .. m+2`` (clipped to the axis)
+        on each axis but the last; the polynomials are those of ``_cell_coefficients``.
+        """
+        last = np.moveaxis(_cell_coefficients("pchip", self._grid[-1], np.moveaxis(self._values, -1, 0)),
+                           (0, 1), (-2, -1))                  # (n_0, ..., n_{d-2}, cells, 4)
+        ndim = self.ndim
+        index = []
+        for k, axis in enumerate(self._grid[:-1]):
+            stencil = np.clip(np.arange(len(axis) - 1)[:, None] + np.arange(-1, 3), 0, len(axis) - 1)
+            shape = [1] * (2 * ndim)
+            shape[2 * k:2 * k + 2] = stencil.shape
+            index.append(stencil.reshape(shape))
+        for position, size in ((2 * ndim - 2, len(self._grid[-1]) - 1), (2 * ndim - 1, 4)):
+            shape = [1] * (2 * ndim)
+            shape[position] = size
+            index.append(np.arange(size).reshape(shape))
+        blocks = last[tuple(index)]        # (cells_0, 4, ..., cells_{d-2}, 4, cells_last, 4)
+        order = [2 * k for k in range(ndim)] + [2 * k + 1 for k in range(ndim)]
+        return blocks.transpose(order).reshape(math.prod(len(a) - 1 for a in self._grid), -1)
+
     def _function_name(self) -> str:
         return "table_" + re.sub(r"\W", "_", self._name)
 
-    def _folded(self, points):
-        """Pchip in several dimensions: axis by axis, the last first, as scipy does.
+    def _cell(self, points):
+        """The cell's flat number (C order): per axis, the interior breakpoints at or left of it.
 
-        After the first fold the data are values at the query, so the node slopes are
-        computed symbolically (the expression grows with the number of data).
+        Comparisons are piecewise constant and structurally non-differentiable, so CasADi
+        never differentiates what the number selects.
         """
-        folded = ca.DM(self._values.reshape(-1, self._values.shape[-1]))
+        cell, stride = 0, 1
         for k in reversed(range(self.ndim)):
             axis = self._grid[k]
-            value, slope = _hermite_basis(axis, points[k])
-            slopes = ca.horzcat(*_pchip_slopes(axis, [folded[:, i] for i in range(folded.size2())]))
-            column = ca.mtimes(folded, ca.vertcat(*value)) + ca.mtimes(slopes, ca.vertcat(*slope))
-            if k:
-                # back to rows over axis k-1 (numpy C order; CasADi reshapes by columns)
-                count = self._values.shape[k - 1]
-                folded = ca.reshape(column, count, column.numel() // count).T
-            else:
-                folded = column
+            cell += stride * sum(points[k] >= breakpoint for breakpoint in axis[1:-1])
+            stride *= len(axis) - 1
+        return cell
+
+    def _stencils(self, points):
+        """Pchip in several dimensions: axis by axis, the last first, as scipy does.
+
+        After the first axis the data are values at the query point, and pchip's node
+        slopes depend on them non-linearly; but a cell's slopes need only the values at
+        the four breakpoints ``m-1 .. m+2`` of each axis. The look-up returns, for the
+        cell, the last axis's cell polynomials of those ``4^(d-1)`` rows (their slopes
+        precomputed from the data), and per axis the widths around the cell and whether
+        it is the first or the last; each later axis is then folded symbolically on four
+        values per row.
+        """
+        found = self._look_up()(self._cell(points))
+        ndim, rows = self.ndim, 4 ** (self.ndim - 1)
+        local = [(x - found[4 * rows + 2 * k]) * found[4 * rows + 2 * k + 1] for k, x in enumerate(points)]
+        polynomials = ca.reshape(found[:4 * rows], 4, rows).T          # one row per stencil
+        value = polynomials[:, 3]
+        for power in (2, 1, 0):
+            value = polynomials[:, power] + local[-1] * value
+        folded = value
+        widths = found[4 * rows + 2 * ndim:]
+        for k in reversed(range(ndim - 1)):
+            before, width, after, first, last = ca.vertsplit(widths[5 * k:5 * k + 5])
+            stencil = ca.reshape(folded, 4, folded.numel() // 4).T      # rows over axis k's stencil
+            v = [stencil[:, i] for i in range(4)]
+            secants = [(v[1] - v[0]) / before, (v[2] - v[1]) / width, (v[3] - v[2]) / after]
+            start = ca.if_else(first, _pchip_end(width, after, secants[1], secants[2]),
+                               _pchip_interior(before, width, secants[0], secants[1]))
+            end = ca.if_else(last, _pchip_end(width, before, secants[1], secants[0]),
+                             _pchip_interior(width, after, secants[1], secants[2]))
+            t = local[k]
+            rest = 1 - t
+            folded = (v[1] * ((1 + 2 * t) * rest * rest) + width * start * (t * rest * rest)
+                      + v[2] * (t * t * (3 - 2 * t)) - width * end * (t * t * rest))
         return folded
 
     # -- calling it

@@ -377,3 +377,24 @@ def test_the_tabulated_data_page_runs():
     assert len(blocks) == 2
     for block in blocks:
         exec(compile(block, str(page), "exec"), {"__name__": "guide"})
+
+
+@pytest.mark.parametrize("shape", [(3, 4), (3, 3), (4, 3, 5)])
+def test_nd_pchip_on_short_axes_is_the_sequential_1d_pchip(shape):
+    """Three breakpoints (RegularGridInterpolator wants four): 1-D pchips folded by hand,
+    the last axis first; every cell is then a first or a last one on the short axes."""
+    rng = np.random.default_rng(sum(shape))
+    grid = [uneven_grid(rng, n) for n in shape]
+    values = rng.normal(size=shape)
+    table = Table("f", grid, values, method="pchip")
+
+    def folded(point):
+        data = values
+        for k in reversed(range(len(shape))):
+            rows = data.reshape(-1, shape[k])
+            data = np.array([PchipInterpolator(grid[k], row)(point[k]) for row in rows]).reshape(shape[:k])
+        return float(data)
+
+    at, between = between_and_at(rng, grid, 25)
+    for point in np.concatenate([at, between]):
+        assert table(*point) == pytest.approx(folded(point), abs=TOL)
