@@ -25,40 +25,20 @@ A further section is added by registering a function in ``SECTIONS``.
 from __future__ import annotations
 
 import argparse
-import statistics
 import sys
-import time
+from pathlib import Path
 
 import casadi as ca
 import numpy as np
 
-from aerotraj.tables import METHODS, Table
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from trim_linearize import median_times, progress  # noqa: E402
+
+from aerotraj.tables import METHODS, Table  # noqa: E402
 
 GRIDS = {"1-D": (20,), "2-D": (20, 10), "3-D": (10, 10, 10)}
 BASELINES = ("linear", "bspline")
 DERIVATIVES = ("value", "gradient", "Hessian")
-
-
-def progress(text: str) -> None:
-    """One progress line on stderr (the table goes to stdout)."""
-    print(f"  ... {text}", file=sys.stderr, flush=True)
-
-
-def median_times(fns, repeats: int) -> list[float]:
-    """Median wall times [s] of each ``fn()`` over ``repeats`` rounds (after a warm-up round).
-
-    The functions are called in turn within each round, so a change in the machine's
-    load affects a measurement and its baselines alike.
-    """
-    for fn in fns:
-        fn()
-    times = [[] for _ in fns]
-    for _ in range(repeats):
-        for fn, t in zip(fns, times):
-            start = time.perf_counter()
-            fn()
-            t.append(time.perf_counter() - start)
-    return [statistics.median(t) for t in times]
 
 
 def expression(variant: tuple[str, str], grid, values, x: ca.SX) -> ca.SX:
