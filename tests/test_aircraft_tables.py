@@ -147,7 +147,8 @@ def test_drag_polar_is_checked_along_the_tabulated_lift_line():
 GRID = [[-0.2, 0.0, 0.2, 0.4]]
 BAD_FILES = [
     # (entry of CL0, field named, message; rejected by the schema too?)
-    (table(["alpha"], GRID, [0.1, 0.2, 0.3]), "coefficients.CL0.table.values", r"shape \(3,\) but the breakpoints' is \(4,\)", False),
+    (table(["alpha"], GRID, [0.1, 0.2, 0.3]), "coefficients.CL0.table.values",
+     r"shape \(3,\) but the breakpoints' is \(4,\)", False),
     (table(["alpha", "mach"], [GRID[0], [0.1, 0.2, 0.3, 0.4]], [[0.1] * 4] * 3),
      "coefficients.CL0.table.values", r"\(3, 4\) but the breakpoints' is \(4, 4\) \(4 alpha x 4 mach\)", False),
     (table(["alpha", "mach"], [GRID[0], [0.1, 0.2]], [[0.1, 0.2], [0.3], [0.1, 0.2], [0.1, 0.2]],
@@ -162,7 +163,8 @@ BAD_FILES = [
     (table(["alpha", "alpha"], GRID * 2, [[0.1] * 4] * 4), "coefficients.CL0.table.over", "twice", True),
     (table(["alpha"], GRID, [0.1, "x", 0.3, 0.4]), "coefficients.CL0.table.values[1]", "expected a number", True),
     (table(["alpha"], GRID, [0.1, True, 0.3, 0.4]), "coefficients.CL0.table.values[1]", "expected a number", True),
-    (table(["alpha"], GRID, [0.1, 0.2, 0.3, 0.4], method="spline"), "coefficients.CL0.table.method", "use one of", True),
+    (table(["alpha"], GRID, [0.1, 0.2, 0.3, 0.4], method="spline"), "coefficients.CL0.table.method", "use one of",
+     True),
     (table(["alpha"], GRID, [0.1, 0.2, 0.3, 0.4], extrapolate="hold"), "coefficients.CL0.table.extrapolate",
      "use one of", True),
     ({"table": {"over": ["alpha"], "values": [0.1]}}, "coefficients.CL0.table.breakpoints", "missing required", True),
@@ -173,7 +175,8 @@ BAD_FILES = [
 ]
 
 
-@pytest.mark.parametrize("entry, field, message, schema_rejects", BAD_FILES, ids=[f"{f}:{m}" for _, f, m, _ in BAD_FILES])
+@pytest.mark.parametrize("entry, field, message, schema_rejects", BAD_FILES,
+                         ids=[f"{f}:{m}" for _, f, m, _ in BAD_FILES])
 def test_bad_tables_in_a_file_name_the_field(entry, field, message, schema_rejects):
     data = with_coefficients(CL0=entry, CL_alpha=0.0)
     with pytest.raises(AircraftDataError, match=message) as error:
