@@ -14,6 +14,8 @@ import textwrap
 
 import pytest
 
+pytestmark = pytest.mark.slow                 # fresh processes compiling kernels: ~20 s in all
+
 CODE = ("from aerotraj.models import ARROW_7_3_4; from aerotraj.simulate import BatchEngine; "
         "print(BatchEngine(ARROW_7_3_4.model().with_independent('x_f'), 10).run("
         "{'u': 210.0, 'w': 0.0, 'q': 0.0, 't': 0.0, 'z_f': 0.0, 'theta': 0.1}, span=300.0)['h'][0])")

@@ -119,6 +119,7 @@ def test_the_batch_engine_is_fourth_order():
 
 
 # --- the envelope's status row misaligned with speeds given unsorted ------------------------------
+@pytest.mark.slow
 def test_the_envelope_status_follows_the_speeds_in_the_order_given():
     from aerotraj.envelope import flight_envelope
 
