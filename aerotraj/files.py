@@ -11,11 +11,12 @@ was and no partial one; a reader polling the target sees the old or the new cont
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import os
 import tempfile
 from pathlib import Path
 
-__all__ = ["atomic_path", "write_text", "write_bytes", "FileWriteError"]
+__all__ = ["atomic_path", "write_text", "write_bytes", "sha256_of", "FileWriteError"]
 
 
 class FileWriteError(OSError):
@@ -143,3 +144,23 @@ def write_bytes(path, data: bytes) -> Path:
     with atomic_path(path) as tmp:
         tmp.write_bytes(data)
     return Path(path)
+
+
+def sha256_of(path) -> str:
+    """The SHA-256 of a file's content, as hexadecimal (read in 1 MiB blocks).
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+
+    Returns
+    -------
+    str
+        64 hexadecimal digits.
+    """
+    digest = hashlib.sha256()
+    with open(path, "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()

@@ -30,7 +30,6 @@ removed on the way out, or by the next run if the process was killed.
 from __future__ import annotations
 
 import contextlib
-import hashlib
 import json
 import math
 import os
@@ -43,7 +42,7 @@ from pathlib import Path
 from typing import Mapping
 
 from .. import __version__
-from ..files import FileWriteError, atomic_path, write_text
+from ..files import FileWriteError, atomic_path, sha256_of, write_text
 
 __all__ = ["RunOutput", "open_output", "check_finite", "discard_open", "MANIFEST", "PRODUCER", "Interrupts"]
 
@@ -100,14 +99,6 @@ def check_finite(record: Mapping, where: str = "") -> None:
                 check(v, f"{at}[{i}]")
 
     check(record, where)
-
-
-def _sha256(path: Path) -> str:
-    digest = hashlib.sha256()
-    with open(path, "rb") as fh:
-        for block in iter(lambda: fh.read(1 << 20), b""):
-            digest.update(block)
-    return digest.hexdigest()
 
 
 def _alive(pid: int) -> bool:
@@ -222,7 +213,7 @@ def _previous_files(directory: Path) -> list[str]:
         if path.is_symlink() or not path.is_file():
             continue
         try:
-            if _sha256(path) == digests[name]:
+            if sha256_of(path) == digests[name]:
                 own.append(name)
         except OSError:                 # unreadable: not provably ours, so kept
             continue
@@ -325,7 +316,7 @@ class RunOutput:
         written, listed = None, set()
         if self.manifest:
             written = {**(record or {}), "producer": PRODUCER, "files": [*self.names, MANIFEST],
-                       "sha256": {name: _sha256(self.staging / name) for name in self.names}}
+                       "sha256": {name: sha256_of(self.staging / name) for name in self.names}}
             check_finite(written)
             listed = set(written["files"])
             text = json.dumps(written, indent=2, allow_nan=False) + "\n"

@@ -42,7 +42,7 @@ from pathlib import Path
 
 import casadi as ca
 
-from ..files import atomic_path, write_text
+from ..files import atomic_path, sha256_of, write_text
 
 __all__ = ["CompilerUnavailable", "FLAGS", "cache_dir", "compile_kernel"]
 
@@ -129,14 +129,6 @@ def _cache_folder() -> Path:
     return _PRIVATE_FALLBACK[0]
 
 
-def _content_hash(path: Path) -> str:
-    digest = hashlib.sha256()
-    with open(path, "rb") as fh:
-        for block in iter(lambda: fh.read(1 << 20), b""):
-            digest.update(block)
-    return digest.hexdigest()
-
-
 def _recorded(index: Path) -> Path | None:
     """The library an index names, if it is there with the SHA-256 the index records (else None,
     with a notice when a library was there but damaged or replaced)."""
@@ -146,7 +138,7 @@ def _recorded(index: Path) -> Path | None:
         return None                     # never built here (or the index unreadable): build
     lib = index.with_name(f"{index.stem}-{recorded[:16]}.so")
     try:
-        actual = _content_hash(lib)
+        actual = sha256_of(lib)
     except OSError:
         actual = None
     if actual == recorded and len(recorded) == 64:
@@ -198,7 +190,7 @@ def compile_kernel(name: str, functions: list, driver: str) -> ctypes.CDLL:
                                       text=True)
                 if done.returncode != 0:
                     raise RuntimeError(f"compiling the kernel {c_file} with {cc} failed:\n{done.stderr[-2000:]}")
-                built = _content_hash(out)
+                built = sha256_of(out)
                 # named by its own content: processes building at once never see each other's half
                 lib = folder / f"{name}-{digest}-{built[:16]}.so"
                 with atomic_path(lib, suffix=".so") as tmp:
