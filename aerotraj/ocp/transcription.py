@@ -188,7 +188,13 @@ class CollocationSolver:
         rates = hk * m.f.map(d)(Xc[:, 1:], u_pts if k == 0 else u_pts[:, 1:], m.p)   # nonlinear part of the defects
         path_pts, integrand = pointwise.map(d + 1)(Xc, u_pts, s_pts, theta)
         quad = hk * ca.mtimes(integrand[:, 1:], ca.DM(sch.B))
-        self._path_cols = list(range(d + 1)) if tau[-1] < 1.0 else list(range(d))   # Radau: τ_d = next mesh point
+        # Path rows at every collocation point with the interval's own control. Radau's τ_d = 1 is a
+        # collocation point: its rows are the interval's own unless continuous controls make them the
+        # next interval's first rows (the same state and control), and the last interval's then stand
+        # for the final point's.
+        shared_end = tau[-1] == 1.0 and ctrl.continuous
+        self._path_cols = list(range(d)) if shared_end else list(range(d + 1))
+        self._final_path = tau[-1] < 1.0 or shared_end
         interval = ca.Function("interval", [Xc, uk, sk, hk, theta], [rates, quad, path_pts[:, self._path_cols]])
 
         self._boundary = {}
@@ -328,9 +334,10 @@ class CollocationSolver:
             lo, hi = [c_.lower for c_ in conds], [c_.upper for c_ in conds]
             objective = ca.SX(0)
             if side == "final":
-                path_end, _ = pointwise(x, u, sf, th)
-                rows.append(path_end)
-                lo, hi = lo + path_lb, hi + path_ub
+                if self._final_path:
+                    path_end, _ = pointwise(x, u, sf, th)
+                    rows.append(path_end)
+                    lo, hi = lo + path_lb, hi + path_ub
                 objective = sense * terminal(x, u, sf, th)
             g_side = ca.vertcat(*rows)
             if g_side.numel() == 0 and not ca.depends_on(objective, ca.vertcat(x, u, Pv)):
@@ -380,7 +387,8 @@ class CollocationSolver:
                 return nx + nu + n_dec + npath + j
             return {"state": 0, "control": nx, "decision": nx + nu}[kind[0]] + kind[1]
 
-        groups = np.concatenate([np.tile(per, N), [group(j, c) for j, c in enumerate(conds)], path]).astype(int)
+        groups = np.concatenate([np.tile(per, N), [group(j, c) for j, c in enumerate(conds)],
+                                 path if self._final_path else []]).astype(int)
         assert groups.size == self.n_constraints, (groups.size, self.n_constraints)
         return groups
 
