@@ -14,12 +14,13 @@ arrow live in :mod:`aerotraj.launch`).
 from .collocation import CollocationScheme, ControlScheme
 from .multiphase import MultiPhaseProblem
 from .multiphase_solver import MultiPhaseSolution, MultiPhaseSolver
+from .errors import NotSolvedError
 from .problem import OptimalControlProblem, ProblemError
 from .refinement import MeshPass, MeshRefinement
 from .shooting import ShootingResult, ShootingSolver
 from .solution import Solution, Verification
 from .transcription import SOLVERS, CollocationSolver
 
-__all__ = ["OptimalControlProblem", "ProblemError", "CollocationScheme", "ControlScheme", "CollocationSolver",
+__all__ = ["OptimalControlProblem", "ProblemError", "NotSolvedError", "CollocationScheme", "ControlScheme", "CollocationSolver",
            "Solution", "Verification", "MeshPass", "MeshRefinement", "ShootingSolver", "ShootingResult", "SOLVERS",
            "MultiPhaseProblem", "MultiPhaseSolver", "MultiPhaseSolution"]

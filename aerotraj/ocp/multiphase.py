@@ -75,6 +75,18 @@ class Link:
     upper: float
 
 
+def _link_bound(value, side: str, before: str, after: str) -> float:
+    """A general link's bound as a float: a number, not NaN (an infinite one is checked by the caller)."""
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise ProblemError(f"general link {before!r} → {after!r}: {side} must be a number, got {value!r}") from None
+    if math.isnan(number):
+        raise ProblemError(f"general link {before!r} → {after!r}: {side} is NaN; give a number (equals= for an "
+                           f"equality, lower=/upper= for a one-sided bound)")
+    return number
+
+
 class MultiPhaseProblem:
     """Phases joined by linkage constraints, solved as one direct-collocation NLP.
 
@@ -250,8 +262,15 @@ class MultiPhaseProblem:
             lower = upper = equals
         if lower is None and upper is None:
             raise ProblemError("a general link needs equals=, lower= or upper=")
-        lo = -math.inf if lower is None else float(lower)
-        hi = math.inf if upper is None else float(upper)
+        lo = -math.inf if lower is None else _link_bound(lower, "lower", a, b)
+        hi = math.inf if upper is None else _link_bound(upper, "upper", a, b)
+        if equals is not None and math.isinf(lo):
+            raise ProblemError(f"general link {a!r} → {b!r}: equals={lo} is no value to reach; give a finite "
+                               f"number, or lower=/upper= for a one-sided bound")
+        if lo == math.inf or hi == -math.inf:
+            side = "lower" if lo == math.inf else "upper"
+            raise ProblemError(f"general link {a!r} → {b!r}: {side}={lo if side == 'lower' else hi} admits no "
+                               f"value; leave {side} out for no bound")
         if lo > hi:
             raise ProblemError(f"general link {a!r} → {b!r}: lower {lo} exceeds upper {hi}")
         self.links.append(Link(a, b, {}, expr, lo, hi))

@@ -27,6 +27,7 @@ from .errors import ProblemError
 from .guess import initial_guess
 from .scaling import Scales, name_scale, scaled_nlp, scaling_mode
 from .solution import Solution
+from .verdict import CONVERGED
 from .transcription import IPOPT_DEFAULTS, IPOPT_WARM, CollocationSolver, parameter_values
 
 __all__ = ["MultiPhaseSolver", "MultiPhaseSolution", "GUESS_STEPS"]
@@ -92,6 +93,7 @@ class MultiPhaseSolver:
         opts = {"print_time": False, "no_nlp_grad": True, "calc_lam_p": False, "ipopt.tol": float(tol)}
         user = dict(ipopt or {})
         opts.update({f"ipopt.{k}": v for k, v in {**IPOPT_DEFAULTS, **user}.items()})
+        self.options = opts
         self._nlp = (nlp, derivatives)
         self._ipopt_nlp = scaled_nlp(nlp, derivatives) if self.scaling else self._nlp
         self._solver = BufferedCall(ca.nlpsol("multiphase", "ipopt", self._ipopt_nlp[0],
@@ -465,11 +467,13 @@ class MultiPhaseSolution:
             rows = solver._rows[pname]
             local = {"x": x[solver._wmap[pname]], "f": np.array([f[k]]), "g": nlp["g"][rows],
                      "lam_x": nlp["lam_x"][solver._wmap[pname]], "lam_g": nlp["lam_g"][rows]}
-            self.phases[pname] = Solution(ps, local, stats, data[solver._pmap[pname]], solve_time)
+            row_scales = None if solver._scales is None else solver._scales.g[rows]
+            self.phases[pname] = Solution(ps, local, stats, data[solver._pmap[pname]], solve_time,
+                                          row_scales=row_scales, options=solver.options)
         self.variables = dict(zip(solver.variable_names, x[:len(solver.variable_names)].tolist()))
         self.parameters = dict(zip(solver.parameter_names, np.asarray(data, dtype=float).tolist()))
         self.objective = solver._sense * float(np.sum(f))
-        converged = bool(stats.get("success", False))
+        converged = self.status in CONVERGED
         bad = [f"phase {n!r}: {s.message}" for n, s in self.phases.items() if converged and not s.success]
         self.success = converged and not bad
         first = next(iter(self.phases.values()))

@@ -667,6 +667,11 @@ class OptimalControlProblem:
         self.terminal_cost, self.integral_cost, self.sense = terminal_cost, integral_cost, sense
         self._objective_set = f"{'minimize' if sense > 0 else 'maximize'}(...)"
 
+    @property
+    def has_objective(self) -> bool:
+        """An objective is stated (a terminal or integral term that is not zero)."""
+        return not (self.terminal_cost.is_zero() and self.integral_cost.is_zero())
+
     def scale_objective(self, value: float) -> None:
         """Set the objective's scale: Ipopt minimises ``objective / value``.
 

@@ -63,8 +63,10 @@ import numpy as np
 
 from .errors import ProblemError
 
-__all__ = ["Scales", "scaled_nlp", "name_scale", "scaling_mode", "check_scale", "NEGLIGIBLE", "PLACEHOLDER"]
+__all__ = ["Scales", "scaled_nlp", "name_scale", "scaling_mode", "check_scale", "SCALE_RANGE", "NEGLIGIBLE", "PLACEHOLDER"]
 
+#: The user scales accepted: a scale's square (in the scaled Hessian) stays far inside double range.
+SCALE_RANGE = (1e-30, 1e30)
 #: Values below this magnitude size nothing (a guess's 1e-30 rounding residue of a zero).
 NEGLIGIBLE = 1e-8
 #: Two bounds more than this many times the values are a placeholder ("R below 1e6 ft"),
@@ -106,6 +108,10 @@ def check_scale(name: str, value) -> float:
     if not (math.isfinite(number) and number > 0):
         raise ProblemError(f"scale of {name!r} must be a positive finite number (a typical magnitude), "
                            f"got {value!r}")
+    if not SCALE_RANGE[0] <= number <= SCALE_RANGE[1]:
+        raise ProblemError(f"scale of {name!r} is {number:g}, outside {SCALE_RANGE[0]:g} … {SCALE_RANGE[1]:g}: "
+                           f"give a typical magnitude of the quantity in its unit (or change the unit), so that "
+                           f"the scaled quantity, its bounds and their products stay representable")
     return number
 
 

@@ -25,6 +25,8 @@ import numpy as np
 
 from ..trajectory import Trajectory
 from ._resimulation import interval_parameters, local_defects, open_loop
+from .errors import NotSolvedError
+from .verdict import CONDITION_RTOL, CONVERGED, cap_hint
 
 __all__ = ["Solution", "Verification"]
 
@@ -118,11 +120,18 @@ class Solution:
         Wall time of the solver call [s].
     note : str
         Added to the message (why Ipopt rather than Newton, for instance).
+    row_scales : ndarray, optional
+        The scale of every constraint row in the solve (the size of a condition on zero,
+        :mod:`aerotraj.ocp.verdict`); ones if None.
+    options : dict, optional
+        The NLP solver's options (the iteration cap a failure message names).
 
     Attributes
     ----------
     success : bool
-        The solver converged (and every model guard holds along the solution).
+        The solver converged, every initial and final condition holds in natural units
+        relative to its own size, and every model guard holds along the solution
+        (:mod:`aerotraj.ocp.verdict`).
     method : str
         The solver that produced this answer: ``"ipopt"`` or ``"newton"`` (Newton's
         method on the equations of a square problem, :mod:`aerotraj.ocp.newton`).
@@ -156,7 +165,8 @@ class Solution:
         :meth:`OptimalControlProblem.refine` (:mod:`aerotraj.ocp.refinement`), else None.
     """
 
-    def __init__(self, solver, nlp: dict, stats: dict, data: np.ndarray, solve_time: float, note: str = ""):
+    def __init__(self, solver, nlp: dict, stats: dict, data: np.ndarray, solve_time: float, note: str = "",
+                 row_scales=None, options=None):
         self.solver = solver
         self.nlp = nlp
         self.refinement = None
@@ -174,11 +184,19 @@ class Solution:
         self.objective = prob.sense * float(nlp["f"][0])
         start, end, bad = solver._post(nlp["x"], self._data)
         self.start, self.end = float(start[0]), float(end[0])
-        converged = bool(stats.get("success", False))
+        converged = bool(stats.get("success", False)) if newton else self.status in CONVERGED
+        unmet = solver.unmet_conditions(nlp["g"], self._theta, row_scales)
+        if not converged and not unmet and self.status == "Feasible_Point_Found" and not prob.has_objective:
+            # a square system: the feasible point is the answer if every row holds
+            converged = solver.largest_violation(nlp["g"], row_scales) <= CONDITION_RTOL
         guard = solver.violated_guard(self._Z, self._U, self._theta, self.end) if np.any(bad > 0) else None
-        self.success = converged and guard is None
+        self.success = converged and guard is None and not unmet
         suffix = f" ({note})" if note else ""
-        if not converged:
+        if converged and unmet:
+            self.message = (f"{'Newton' if newton else 'Ipopt'} stopped ({self.status}) but in natural units "
+                            f"{'; '.join(unmet)}: the target may be out of reach, or give the constrained "
+                            f"quantity a scale of the target's size (ocp.scale(name, value)){suffix}")
+        elif not converged:
             inf_pr = stats.get("iterations", {}).get("inf_pr", [math.nan])
             ctrl = prob.control
             hint = (f", or control_degree={prob.scheme.degree - 1}: with control_degree equal to the collocation "
@@ -186,8 +204,8 @@ class Solution:
                     if prob.model.nu and ctrl.degree == prob.scheme.degree else "")
             self.message = (f"Ipopt failed: {self.status} after {self.iterations} iterations (constraint "
                             f"violation {inf_pr[-1] if inf_pr else math.nan:.3g}); the solution holds the "
-                            f"last iterate. Try a better guess, different bounds on the decision "
-                            f"parameters, or more intervals{hint}{suffix}")
+                            f"last iterate{cap_hint(self.status, self.iterations, options or {})}. Try a better "
+                            f"guess, different bounds on the decision parameters, or more intervals{hint}{suffix}")
         else:
             solved = (f"Newton (collocation equations, {stats.get('linear_solver')}): converged in "
                       f"{self.iterations} iterations, largest scaled residual {stats.get('residual', math.nan):.1e}"
@@ -446,7 +464,15 @@ class Solution:
             The simulated trajectory, the final-condition residuals of the simulated end
             point (e.g. the miss distance at the target), the local defects and the
             open-loop errors (absolute and relative).
+
+        Raises
+        ------
+        NotSolvedError
+            The solve failed (``success`` is false): its last iterate is no trajectory of
+            the model to re-simulate; the message says why the solve failed.
         """
+        if not self.success:
+            raise NotSolvedError(f"verify() re-simulates a converged solution; this solve failed: {self.message}")
         prob = self.solver.problem
         m = prob.model
         flow, Q, Zm = self._flow_inputs(rtol, atol)

@@ -39,6 +39,7 @@ from .newton import SquareNewton, square_reason
 from .errors import ProblemError
 from .scaling import Scales, name_scale, scaled_nlp, scaling_mode
 from .solution import Solution
+from .verdict import largest_violation, unmet_conditions
 
 __all__ = ["CollocationSolver", "IPOPT_DEFAULTS", "IPOPT_WARM", "SOLVERS", "parameter_values"]
 
@@ -201,6 +202,9 @@ class CollocationSolver:
         for side, conds in (("initial", problem.initial_conditions), ("final", problem.final_conditions)):
             self._boundary[side] = ca.Function(side, [x, u, s, theta], [
                 ca.vertcat(*[c.expr - c.offset for c in conds]) if conds else ca.SX(0, 1)])
+        self._offsets = {side: ca.Function(f"{side}_offsets", [theta], [
+            ca.vertcat(*[c.offset for c in conds]) if conds else ca.SX(0, 1)])
+            for side, conds in (("initial", problem.initial_conditions), ("final", problem.final_conditions))}
         terminal = ca.Function("terminal", [x, u, s, theta], [problem.terminal_cost])
         self.blocks, lbg, ubg = self._blocks(interval, pointwise, terminal)
         self._lbg, self._ubg = np.concatenate(lbg), np.concatenate(ubg)
@@ -208,7 +212,7 @@ class CollocationSolver:
         self.n_variables, self.n_constraints = n_dec + nx * ncol + nu * ncu, self._lbg.size
         self._shape = (len(self.variable_names), nx, ncol, nu, ncu)
         self._column_interval = np.minimum(np.arange(ncol) // (d + 1), N - 1)
-        self._column_controls = self._column_control_matrix(ncol) if k else None
+        self._column_controls = self._column_control_points(ncol) if k else None
         self._guards = m.guard_function.map(ncol) if m.guards else None
         self._theta_to_p = ca.Function("model_p", [theta], [m.p])
         fixed = [(self._plain(c.expr), c) for c in problem.initial_conditions if c.lower == c.upper]
@@ -250,21 +254,22 @@ class CollocationSolver:
         return solver
 
     # -- construction helpers ----------------------------------------------------------
-    def _column_control_matrix(self, ncol) -> np.ndarray:
-        """``M``, shape ``(ncu, ncol)``: the controls at the state columns are ``U @ M``.
+    def _column_control_points(self, ncol):
+        """Which control points make the controls at every state column, and with what weights.
 
-        A column at a mesh point takes the polynomial of the interval it starts (the last
-        column: the end of the last interval), as the interval blocks do.
+        ``(points, weights)``, each of shape ``(k + 1, ncol)``: the controls at column ``c`` are
+        ``Σ_m weights[m, c] U[:, points[m, c]]``. A column at a mesh point takes the polynomial of
+        the interval it starts (the last column: the end of the last interval), as the interval
+        blocks do. Storage is ``O(k N)``, not the ``O(N²)`` of a dense matrix.
         """
         prob = self.problem
         d, N, ctrl = prob.scheme.degree, prob.intervals, prob.control
-        cols = ctrl.columns(N)
-        M = np.zeros((ctrl.count(N), ncol))
+        cols = ctrl.columns(N)                                                   # (k+1, N)
         basis = ctrl.basis_matrix(prob.scheme.tau)                               # (d+1, k+1)
-        for i in range(N):
-            M[cols[:, i], i * (d + 1):(i + 1) * (d + 1)] = basis.T
-        M[cols[:, -1], -1] = ctrl.basis_matrix([1.0])[0]
-        return M
+        points = np.concatenate([np.repeat(cols, d + 1, axis=1), cols[:, -1:]], axis=1)
+        weights = np.concatenate([np.tile(basis.T, (1, N)), ctrl.basis_matrix([1.0]).T], axis=1)
+        assert points.shape[1] == ncol
+        return points, weights
 
     def controls_at_columns(self, U):
         """Controls at every state column from the control-point values ``U`` (nu, ncu).
@@ -276,9 +281,14 @@ class CollocationSolver:
         """
         if self._column_controls is None:                     # piecewise constant: the interval's value
             return U[:, self._column_interval.tolist()] if isinstance(U, ca.SX) else U[:, self._column_interval]
+        points, weights = self._column_controls
         if isinstance(U, ca.SX):
-            return ca.mtimes(U, ca.DM(ca.sparsify(ca.DM(self._column_controls))))
-        return np.asarray(U) @ self._column_controls
+            ncu, ncol = U.shape[1], points.shape[1]
+            keep = weights != 0.0
+            matrix = ca.DM(ca.Sparsity.triplet(ncu, ncol, points[keep].tolist(),
+                                               np.nonzero(keep)[1].tolist()), weights[keep])
+            return ca.mtimes(U, matrix)
+        return np.einsum("mc,umc->uc", weights, np.asarray(U)[:, points])
 
     def _blocks(self, interval, pointwise, terminal):
         """The interval and boundary blocks of the NLP with their constraint bounds."""
@@ -786,6 +796,45 @@ class CollocationSolver:
             return np.zeros(0)
         return np.asarray(self._boundary[side](x, u, s, theta)).reshape(-1)
 
+    def condition_rows(self) -> np.ndarray:
+        """Constraint rows of the initial then the final conditions, in statement order."""
+        prob = self.problem
+        n_cond = len(prob.initial_conditions) + len(prob.final_conditions)
+        first = prob.intervals * (prob.model.nx * (prob.scheme.degree + 1)
+                                  + len(self._path_constraints()) * len(self._path_cols))
+        return first + np.arange(n_cond)
+
+    def unmet_conditions(self, g, theta, row_scales=None) -> list[str]:
+        """The initial and final conditions that rows ``g`` violate (see :mod:`aerotraj.ocp.verdict`).
+
+        Parameters
+        ----------
+        g : array_like
+            The constraint rows at the solution (natural units).
+        theta : array_like
+            Decision values followed by the problem-parameter values.
+        row_scales : array_like, optional
+            The scale of every constraint row the solve used (ones if None).
+        """
+        prob = self.problem
+        rows = self.condition_rows()
+        scales = np.ones(rows.size) if row_scales is None else np.asarray(row_scales)[rows]
+        offsets = np.concatenate([np.asarray(self._offsets[side](theta)).reshape(-1) for side in ("initial", "final")])
+        return unmet_conditions(prob.initial_conditions + prob.final_conditions, np.asarray(g).reshape(-1)[rows],
+                                offsets, scales)
+
+    def largest_violation(self, g, row_scales=None) -> float:
+        """The largest violation of the constraint rows ``g``, each relative to its row's scale.
+
+        Parameters
+        ----------
+        g : array_like
+            The constraint rows at a point (natural units).
+        row_scales : array_like, optional
+            The scale of every row (ones if None).
+        """
+        return largest_violation(g, self._lbg, self._ubg, row_scales)
+
     # -- solve ----------------------------------------------------------------------------
     def _warm(self):
         """The warm-start solver: same NLP and derivative functions, created on first use."""
@@ -863,14 +912,16 @@ class CollocationSolver:
             lam_x, lam_g, ipopt = self._zeros_x, self._zeros_g, self._solver
         tic = time.perf_counter()
         args = dict(x0=x0, p=p, lbx=lbx, ubx=ubx, lbg=self._lbg, ubg=self._ubg, lam_x0=lam_x, lam_g0=lam_g)
+        row_scales = None
         if self.scaling:
             scales = self._scales_for(x0, p)
             nlp = scales.natural_result(ipopt.named(**scales.scaled_arguments(**args)))
+            row_scales = scales.g
         else:
             nlp = ipopt.named(**args)
         elapsed = time.perf_counter() - tic
         stats = {**ipopt.stats(), "solver": "ipopt"}
         if newton_stats is not None:
             stats["newton"] = newton_stats
-        self.last = Solution(self, nlp, stats, p, elapsed, note=note)
+        self.last = Solution(self, nlp, stats, p, elapsed, note=note, row_scales=row_scales, options=self.options)
         return self.last
