@@ -98,12 +98,12 @@ def test_direct_low_arc_is_checked_to_be_the_low_arc():
     target = launch.solver("target", launch.target_intervals(300.0))
     low = launch.elevation(300.0)
     assert launch._on_low_arc(target, data, 300.0)
-    assert target.last.variables["theta0"] == low.elevation          # the answer is restored
+    assert launch._answers[id(target)].variables["theta0"] == low.elevation     # the answer is restored
     high = launch.elevation(300.0, arc="high")
     guess = launch.simulated_guess(high.elevation, data)
     guess.pop("R")
-    sol = target.solve({"R": 300.0}, guess=guess, bounds={"theta0": (math.radians(30), math.radians(89))},
-                       solver="ipopt")
+    sol = launch._solve(target, {"R": 300.0}, guess=guess, bounds={"theta0": (math.radians(30), math.radians(89))},
+                        solver="ipopt")
     assert sol.success and sol.variables["theta0"] > math.radians(75)
     assert not launch._on_low_arc(target, data, 300.0)
 

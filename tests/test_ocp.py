@@ -119,7 +119,7 @@ def test_assembled_derivatives_equal_casadi_ad_of_the_whole_nlp():
     ocp.bound(model["v"] * model["a"], upper=3.0)
     ocp.minimize(terminal=T**2 * k, integral=model["a"] ** 2 * model["t"])
     solver = ocp.build()
-    nlp, derivs = solver._nlp
+    nlp, derivs = solver.core.nlp, solver.core.derivatives
     w, p = nlp["x"], nlp["p"]
     lam, sigma = ca.MX.sym("lam", nlp["g"].numel()), ca.MX.sym("sigma")
     ref_J = ca.Function("J", [w, p], [ca.jacobian(nlp["g"], w)])

@@ -244,7 +244,7 @@ def test_verify_follows_jumps_of_discontinuous_polynomial_controls():
     # exactly, the states are quadratic, so collocation and CVODES agree to the integrator's tolerance
     # across the jump
     solver = bang_bang().build(tol=1e-12)
-    assert np.all(solver._lbx[-40:] == -1.0) and np.all(solver._ubx[-40:] == 1.0)   # at all 40 control points
+    assert np.all(solver.lbx[-40:] == -1.0) and np.all(solver.ubx[-40:] == 1.0)   # at all 40 control points
     sol = solver.solve(guess={"x": lambda t: t / 3, "v": 0.3, "u": 0.0})
     assert sol.success, sol.message
     assert sol.variables["T"] == pytest.approx(2.0, abs=1e-7)
@@ -313,7 +313,7 @@ def test_assembled_derivatives_with_polynomial_controls_equal_casadi_ad(points, 
     ocp.bound(model["v"] * model["u"] ** 2, upper=3.0)
     ocp.minimize(terminal=T**2, integral=model["u"] ** 4 * model["t"] + model["x"] * model["u"])
     solver = ocp.build()
-    nlp, derivs = solver._nlp
+    nlp, derivs = solver.core.nlp, solver.core.derivatives
     w, p = nlp["x"], nlp["p"]
     lam, sigma = ca.MX.sym("lam", nlp["g"].numel()), ca.MX.sym("sigma")
     ref_J = ca.Function("J", [w, p], [ca.jacobian(nlp["g"], w)])
@@ -334,7 +334,7 @@ def test_integral_cost_uses_the_control_polynomial_at_the_collocation_points():
         solver = minimum_energy(N=5, degree=3, control_degree=k).build()
         p = solver.parameter_vector({})
         w = initial_guess(solver, {"x": 0.0, "v": 0.0, "u": lambda t: 6 - 12 * t}, p)
-        f = float(solver._nlp[1]["grad_f"](w, p)[0])
+        f = float(solver.core.derivatives["grad_f"](w, p)[0])
         assert f == pytest.approx(12.0, abs=1e-12), k
 
 

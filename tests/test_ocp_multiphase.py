@@ -57,7 +57,7 @@ def test_goddard_in_three_phases_equals_the_one_phase_optimum_and_cops():
     assert sol["coast"].final["m"] == pytest.approx(MF, abs=1e-5)
     flight = sol.trajectory
     assert flight.final["h"] == pytest.approx(sol["coast"].final["h"]) and np.all(np.diff(flight["t"]) > 0)
-    cold = solver.solve(warm=False)             # no guess at all: every phase simulated from the one before
+    cold = solver.solve()                       # no guess at all: every phase simulated from the one before
     assert cold.success and cold["coast"].final["h"] == pytest.approx(sol["coast"].final["h"], rel=1e-7)
     checks = sol.verify()
     assert set(checks) == {"burn", "arc", "coast"}
@@ -132,10 +132,10 @@ def test_two_phases_with_a_dropped_mass_equal_a_hand_written_opti_nlp(general):
         np.testing.assert_allclose(sol["glide"].controls["a"], a2, atol=1e-7)
         assert sol["glide"].initial_state["m"] == pytest.approx(sol["burn"].final_state["m"] - dm, abs=1e-12)
         assert sol.parameters["dm"] == dm
-    assert solver.scales["glide"]["x"] == 1.0
+    assert sol.scales["glide"]["x"] == 1.0
     unscaled = dropped_mass_problem(general=general).build(scaling=False).solve(
         {"dm": 0.5}, guess={"burn": {"a": 0.0}, "glide": {"a": 0.0}})
-    assert unscaled.objective == pytest.approx(sol.objective, rel=1e-9) and unscaled.solver.scales == {}
+    assert unscaled.objective == pytest.approx(sol.objective, rel=1e-9) and unscaled.scales == {}
 
 
 def test_a_time_phase_linked_to_a_range_phase_hits_the_vacuum_closed_form():

@@ -15,9 +15,9 @@ from aerotraj.launch import ProjectileLaunch
 R100 = 300.0                                          # 100 yd [ft]
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture
 def launch():
-    return ProjectileLaunch()
+    return ProjectileLaunch()                         # fresh: no test sees another's built solvers
 
 
 @pytest.fixture(scope="module")
@@ -48,19 +48,20 @@ def test_bow_target_is_square_and_the_optimisations_are_not(launch):
 
 def test_newton_warm_resolve_equals_ipopt_and_shooting(launch, reference):
     solver = launch.statement("target").build()
-    assert first_solve(launch, solver).method == "ipopt"
-    for R in (330.0, 270.0, R100):                              # warm re-solves for new ranges
-        newton = solver.solve({"R": R}, solver="newton")
+    ipopt = first_solve(launch, solver)
+    assert ipopt.method == "ipopt"
+    for R in (330.0, 270.0, R100):                              # warm starts for new ranges
+        newton = solver.solve({"R": R}, start=ipopt, solver="newton")
         assert newton.success and newton.method == "newton", newton.message
         assert newton.message.startswith("Newton") and newton.stats["solver"] == "newton"
         assert newton.iterations <= 5 and newton.stats["residual"] < 1e-12
-        ipopt = solver.solve({"R": R}, solver="ipopt")           # warm from Newton's point: no step
+        ipopt = solver.solve({"R": R}, start=newton, solver="ipopt")   # warm from Newton's point: no step
         assert ipopt.success and ipopt.method == "ipopt" and ipopt.iterations == 0, ipopt.message
         assert degrees(newton.variables["theta0"], ipopt.variables["theta0"]) < 1e-9
     assert degrees(newton.variables["theta0"], reference) < 1e-7              # the 6 × 5 mesh's own error
     # and Ipopt's warm re-solve of the same range from the previous answer
-    solver.solve({"R": 330.0}, solver="newton")
-    again = solver.solve({"R": R100}, solver="ipopt")
+    other = solver.solve({"R": 330.0}, start=ipopt, solver="newton")
+    again = solver.solve({"R": R100}, start=other, solver="ipopt")
     assert again.iterations >= 1 and degrees(again.variables["theta0"], newton.variables["theta0"]) < 1e-9
 
 
@@ -89,11 +90,13 @@ def test_newton_on_the_time_domain_problem_with_two_decisions(launch):
 def test_auto_uses_ipopt_from_a_guess_and_newton_for_warm_resolves(launch):
     solver = launch.statement("target").build(solver="auto")
     assert solver.default_solver == "auto"
-    assert first_solve(launch, solver, method=None).method == "ipopt"
-    warm = solver.solve({"R": 320.0})
+    first = first_solve(launch, solver, method=None)
+    assert first.method == "ipopt"
+    warm = solver.solve({"R": 320.0}, start=first)
     assert warm.method == "newton" and warm.success
     assert warm.trajectory.meta["solver"] == "newton (direct collocation)"
-    assert solver.solve({"R": 320.0}, solver="ipopt").method == "ipopt"
+    assert solver.solve({"R": 320.0}, start=first, solver="ipopt").method == "ipopt"
+    assert solver.solve({"R": 320.0}, guess=launch.vacuum_guess(0.1, 210.0)).method == "ipopt"   # a guess: cold
 
 
 def test_root_outside_the_bounds_falls_back_to_ipopt(launch):
@@ -166,9 +169,12 @@ def test_launch_resolve_defaults_to_newton_and_agrees_with_ipopt(launch):
 
 
 def test_launch_elevation_with_newton_on_both_arcs(launch):
+    """The same root of the collocation equations: Newton's to 1e-12, Ipopt's at a tolerance to match
+    (at its default 1e-8 Ipopt stops 3e-9° short on the high arc, a step earlier)."""
+    tight = ProjectileLaunch(ipopt={"tol": 1e-12})
     for arc in ("low", "high"):
         newton = launch.elevation(R100, arc=arc, solver="newton")
-        ipopt = launch.elevation(R100, arc=arc, solver="ipopt")
+        ipopt = tight.elevation(R100, arc=arc, solver="ipopt")
         assert newton.success and newton.solution.method == "newton", newton.message
         assert degrees(newton.elevation, ipopt.elevation) < 1e-9
 

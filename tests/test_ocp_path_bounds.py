@@ -10,7 +10,6 @@ skips the bound where an interval's own control meets its last collocation point
 
 import math
 
-import casadi as ca
 import numpy as np
 import pytest
 

@@ -85,7 +85,7 @@ def test_shuttle_in_natural_units_converges_like_the_hand_scaled_statement_to_be
     assert math.degrees(auto.final["theta"]) == pytest.approx(BETTS_LATITUDE, abs=0.01)
     assert auto.variables["tf"] == pytest.approx(BETTS_TIME, abs=1.0)
     # the scales come from the statement: boundary conditions, two-sided bounds
-    scales = auto.solver.scales
+    scales = auto.scales
     assert scales["h"] == 260000.0 and scales["v"] == 25600.0 and scales["tf"] == 3000.0
     assert scales["alpha"] == pytest.approx(math.pi / 2)
 
@@ -141,8 +141,8 @@ def test_scaling_never_changes_the_answer_nor_the_multipliers():
     # the final-position multiplier is −∂J/∂D = −24 D/(1 − h²) (the sensitivity of the cost)
     row = auto.solver.n_constraints - 2
     assert auto.nlp["lam_g"][row] == pytest.approx(-24 * D / (1 - 1 / 20**2), rel=1e-6)
-    assert auto.solver.scales["x"] == D and auto.solver.scales["a"] == 10 * D
-    assert none.solver.scales == {}
+    assert auto.scales["x"] == D and auto.scales["a"] == 10 * D
+    assert none.scales == {}
 
 
 def test_a_tiny_objective_needs_its_scale():
@@ -158,7 +158,7 @@ def test_a_tiny_objective_needs_its_scale():
     np.testing.assert_allclose(tight.controls["a"], a_exact, rtol=1e-8)
 
 
-def test_user_scales_win_and_warm_resolves_keep_them():
+def test_user_scales_win_and_warm_starts_keep_them():
     ocp = OptimalControlProblem(double_integrator(1.0), intervals=10)
     T = ocp.variable("T", guess=3.0, lower=0.1, upper=10.0, scale=2.0)
     ocp.span(0.0, T)
@@ -171,10 +171,10 @@ def test_user_scales_win_and_warm_resolves_keep_them():
     solver = ocp.build()
     assert solver.scales == {"x": 1.0, "v": 0.25, "a": 0.5, "T": 2.0}
     first = solver.solve(guess={"x": lambda t: t / 3, "v": 0.3, "a": 0.0})
-    again = solver.solve()
+    again = solver.solve(start=first)
     assert first.success and again.success and again.iterations <= 2
     assert first.variables["T"] == pytest.approx(2.0, abs=1e-7) and again.variables["T"] == pytest.approx(2.0, 1e-7)
-    assert solver.scales == {"x": 1.0, "v": 0.25, "a": 0.5, "T": 2.0}
+    assert first.scales == again.scales == {"x": 1.0, "v": 0.25, "a": 0.5, "T": 2.0}
 
 
 def test_bad_scales_name_the_argument():

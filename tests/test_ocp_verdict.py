@@ -3,7 +3,6 @@ on Ipopt's word alone (issue 18), and the clear errors of bad statements around 
 
 import math
 
-import numpy as np
 import pytest
 
 from aerotraj.model import Var, make_model

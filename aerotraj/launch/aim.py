@@ -412,9 +412,8 @@ class Launch3D:
     @staticmethod
     def _on_low_arc(nlp, sol: Solution, data: dict) -> bool:
         """``dθ0/dH > 0`` at the answer ``sol`` (a warm Newton re-solve for a raised target; see
-        :meth:`ProjectileLaunch._on_low_arc`); ``sol`` is restored as the NLP's last solution."""
+        :meth:`ProjectileLaunch._on_low_arc`)."""
         raised = nlp.solve({**data, "H": data["H"] + BRANCH_STEP}, guess=sol, solver="newton")
-        nlp.last = sol
         return raised.success and raised.variables["theta0"] > sol.variables["theta0"]
 
     def _high_arc(self, data: dict, known) -> Solution | None:

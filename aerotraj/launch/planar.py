@@ -166,6 +166,16 @@ class ProjectileLaunch:
         self._max_range_cache: dict = {}
         self._warm_config: dict = {}       # target NLP → (V0, V_wx) of its last low-arc answer
         self._last = None
+        self._answers: dict = {}           # NLP → its last answer here, passed back as solve(start=...)
+
+    def _solve(self, nlp, parameters, **options):
+        """``nlp.solve(parameters, **options)``, started from this object's last answer of ``nlp``
+        (``start=``) unless a guess is given; the answer is recorded for the next call."""
+        if "guess" not in options:
+            options["start"] = self._answers.get(id(nlp))
+        sol = nlp.solve(parameters, **options)
+        self._answers[id(nlp)] = sol
+        return sol
 
     # -- the problem statements --------------------------------------------------------
     def _common(self, ocp: OptimalControlProblem):
@@ -433,7 +443,8 @@ class ProjectileLaunch:
         if key in self._max_range_cache:
             return self._max_range_cache[key]
         solver = self.solver("max_range")
-        sol = solver.solve(data) if solver.last is not None and solver.last.success else None
+        previous = self._answers.get(id(solver))
+        sol = self._solve(solver, data) if previous is not None and previous.success else None
         if sol is None or not sol.success:                       # no (or a poor) warm start: simulate
             flights = self.scan(data)
             if not flights:
@@ -442,7 +453,7 @@ class ProjectileLaunch:
                                            f"{data['V0']:.4g} ft/s comes down through it",
                                     math.nan, math.nan, data["H"])
             for theta0, landing in sorted(flights, key=lambda f: -f[1])[:2]:   # the two longest flights
-                sol = solver.solve(data, guess=self.simulated_guess(theta0, data))
+                sol = self._solve(solver, data, guess=self.simulated_guess(theta0, data))
                 if sol.success and sol.variables["R"] >= landing * (1.0 - 1e-9):
                     break
             else:
@@ -561,7 +572,7 @@ class ProjectileLaunch:
                 return LaunchResult(False, f"no high-arc flight comes down to the target height "
                                            f"{data['H']:.4g} ft", math.nan, range, height, max_range=known)
         self._last = (target, (lo, hi))
-        sol = target.solve({**data, "R": float(range)}, guess=guess, bounds={"theta0": (lo, hi)}, solver=method)
+        sol = self._solve(target, {**data, "R": float(range)}, guess=guess, bounds={"theta0": (lo, hi)}, solver=method)
         result = replace(self._answer(sol, data, float(range), what=f"{arc}-arc elevation"), max_range=known)
         if not result.success and known is None:
             result = replace(result, message=f"{result.message}; reachability is not proven either way (the "
@@ -578,11 +589,11 @@ class ProjectileLaunch:
         config = (data["V0"], data["V_wx"])
         bounds = (ELEVATION_LIMITS[0], DIRECT_LOW_LIMIT)
         first = "newton" if method == "auto" else method
-        if target.last is not None and self._warm_config.get(id(target)) == config:
-            sol = target.solve({**data, "R": R}, bounds={"theta0": bounds}, solver=first)
+        if id(target) in self._answers and self._warm_config.get(id(target)) == config:
+            sol = self._solve(target, {**data, "R": R}, bounds={"theta0": bounds}, solver=first)
         else:
             theta_g = min(self.vacuum_elevation(R, data["V0"], self.case.g, "low", data["H"]), 0.5 * DIRECT_LOW_LIMIT)
-            sol = target.solve({**data, "R": R}, guess=self.vacuum_guess(theta_g, data["V0"], -data["V_wx"]),
+            sol = self._solve(target, {**data, "R": R}, guess=self.vacuum_guess(theta_g, data["V0"], -data["V_wx"]),
                                bounds={"theta0": bounds}, solver=first)
         self._warm_config[id(target)] = config if sol.success else None
         if not sol.success or not (bounds[0] < sol.variables["theta0"] < bounds[1]):
@@ -603,10 +614,10 @@ class ProjectileLaunch:
         arc a higher target needs a higher launch, on the high arc a lower one. The
         answer itself is then restored as the NLP's last solution.
         """
-        answer = target.last
+        answer = self._answers[id(target)]
         theta = answer.variables["theta0"]
-        raised = target.solve({**data, "R": R, "H": data["H"] + BRANCH_STEP}, solver="newton")
-        target.last = answer
+        raised = self._solve(target, {**data, "R": R, "H": data["H"] + BRANCH_STEP}, solver="newton")
+        self._answers[id(target)] = answer
         return raised.success and raised.variables["theta0"] > theta
 
     def envelope(self, range: float, *, speed: float | None = None, wind: float = 0.0
@@ -627,7 +638,7 @@ class ProjectileLaunch:
         data = self._data(0.0, speed, wind)
         solver = self.solver("max_height", self.target_intervals(range))
         theta_g = min(math.atan(data["V0"] ** 2 / (self.case.g * range)), math.radians(85.0))   # vacuum
-        sol = solver.solve({**data, "R": float(range)}, guess=self.vacuum_guess(theta_g, data["V0"]))
+        sol = self._solve(solver, {**data, "R": float(range)}, guess=self.vacuum_guess(theta_g, data["V0"]))
         return (sol.variables["theta0"], -sol.final_state["z_f"]) if sol.success else None
 
     def resolve(self, range: float, *, height: float = 0.0, speed: float | None = None,
@@ -648,7 +659,7 @@ class ProjectileLaunch:
             raise ProblemError("resolve() needs a previous elevation() solve to start from")
         target, bounds = self._last
         data = self._data(height, speed, wind)
-        sol = target.solve({**data, "R": float(range)}, bounds={"theta0": bounds}, solver=method)
+        sol = self._solve(target, {**data, "R": float(range)}, bounds={"theta0": bounds}, solver=method)
         return self._answer(sol, data, float(range), what="elevation")
 
     def _solver(self, solver: str | None) -> str:

@@ -59,7 +59,8 @@ class Link:
     before, after : str
         Phase names.
     jump : dict
-        ``start = end + jump`` per name (numbers or SX of shared variables and parameters).
+        ``start = end + jump`` per name: numbers, SX of shared variables and parameters,
+        or callables ``jump(end) -> SX`` of the end point.
     expr : callable or None
         ``expr(end, start) -> SX``: a general link ``lower <= expr <= upper`` instead of the
         continuity of the shared names.
@@ -234,9 +235,14 @@ class MultiPhaseProblem:
         ----------
         before, after : OptimalControlProblem or str
             Consecutive phases (or their names).
-        jump : mapping of name to float or SX, optional
+        jump : mapping of name to float, SX or callable, optional
             ``start = end + jump`` for these names (a dropped mass: ``{"m": -dm}``); the
-            others are continuous. Values may use shared variables and parameters.
+            others are continuous. Values may use shared variables and parameters, or be
+            callables ``jump(end) -> SX`` of the end point (the dict ``expr`` receives):
+            the jump of an air-relative velocity where the wind changes, ``{"u": lambda
+            end: -dW * ca.cos(end["theta"])}``. Continuity carries each state's value
+            across: where the phases' models differ in what a state means (air-relative
+            velocities under different winds) state the jump.
         expr : callable, optional
             ``expr(end, start) -> SX`` of the two points (dicts of the phases' states,
             controls and independent variable by name, and shared symbols): a general

@@ -1,11 +1,12 @@
 """The one NLP of a :class:`~aerotraj.ocp.multiphase.MultiPhaseProblem`, its solver and its solution.
 
 :class:`MultiPhaseSolver` transcribes every phase with its own collocation blocks
-(:class:`~aerotraj.ocp.transcription.CollocationSolver` with ``nlp=False``), places them on
+(:class:`~aerotraj.ocp.transcription.PhaseTranscription`), places them on
 one NLP vector ``[shared and phase decisions; states and controls of phase 1; …]`` with
 the phases' parameters mapped onto one parameter vector, adds one block per link (see
 :mod:`aerotraj.ocp.multiphase` for what a link joins), assembles them with
-:func:`~aerotraj.ocp.blocks.assemble_nlp` and solves with Ipopt, automatically scaled
+:func:`~aerotraj.ocp.blocks.assemble_nlp` and solves with the same
+:class:`~aerotraj.ocp.nlp.NLPCore` as a one-phase problem, automatically scaled
 (:mod:`aerotraj.ocp.scaling`). :class:`MultiPhaseSolution` holds one
 :class:`~aerotraj.ocp.solution.Solution` per phase and the whole flight's trajectory.
 """
@@ -13,7 +14,6 @@ the phases' parameters mapped onto one parameter vector, adds one block per link
 from __future__ import annotations
 
 import math
-import time
 from typing import Mapping
 
 import casadi as ca
@@ -25,10 +25,11 @@ from ._buffers import BufferedCall
 from .blocks import Block, assemble_nlp, block_terms
 from .errors import ProblemError
 from .guess import initial_guess
-from .scaling import Scales, name_scale, scaled_nlp, scaling_mode
+from .scaling import Scales, name_scale, scaling_mode
 from .solution import Solution
 from .verdict import CONVERGED
-from .transcription import IPOPT_DEFAULTS, IPOPT_WARM, CollocationSolver, parameter_values
+from .nlp import NLPCore
+from .transcription import PhaseTranscription, parameter_values, start_point
 
 __all__ = ["MultiPhaseSolver", "MultiPhaseSolution", "GUESS_STEPS"]
 
@@ -37,14 +38,39 @@ __all__ = ["MultiPhaseSolver", "MultiPhaseSolution", "GUESS_STEPS"]
 GUESS_STEPS = 5000
 
 
-def _point(solver: CollocationSolver, side: str, x: ca.SX, u: ca.SX, theta: ca.SX) -> dict:
+def _point(solver: PhaseTranscription, side: str, x: ca.SX, u: ca.SX, theta: ca.SX) -> dict:
     """The states, controls and independent variable of a phase at its start or end, by name."""
     m = solver.problem.model
-    s0, sf = solver._span(theta)
+    s0, sf = solver.span_function(theta)
     point = {n: x[i] for i, n in enumerate(m.state_names)}
     point.update({n: u[j] for j, n in enumerate(m.control_names)})
     point[m.independent.name] = s0 if side == "start" else sf
     return point
+
+
+def _jump_value(link, name: str, end: dict) -> ca.SX:
+    """The jump of ``name`` across ``link`` as an SX: a number, an SX, or a callable of the end point."""
+    jump = link.jump.get(name, 0.0)
+    if callable(jump):
+        try:
+            jump = jump(dict(end))
+        except (KeyError, TypeError) as err:
+            raise ProblemError(f"the jump of {name!r} across link {link.before!r} → {link.after!r} failed: {err!r}; "
+                               f"the end point has {', '.join(end)}") from None
+    if isinstance(jump, ca.SX):
+        if jump.numel() != 1:
+            raise ProblemError(f"the jump of {name!r} across link {link.before!r} → {link.after!r} must be a scalar, "
+                               f"got shape {jump.shape}")
+        return jump
+    try:
+        value = float(jump)
+    except (TypeError, ValueError):
+        raise ProblemError(f"the jump of {name!r} across link {link.before!r} → {link.after!r} must be a number, an "
+                           f"SX or a callable jump(end) -> SX, got {jump!r}") from None
+    if not np.isfinite(value):
+        raise ProblemError(f"the jump of {name!r} across link {link.before!r} → {link.after!r} is {value}: give a "
+                           f"finite number")
+    return ca.SX(value)
 
 
 class MultiPhaseSolver:
@@ -63,46 +89,35 @@ class MultiPhaseSolver:
 
     Attributes
     ----------
-    phases : dict of str to CollocationSolver
-        The transcription of every phase (``nlp=False``).
+    phases : dict of str to PhaseTranscription
+        The transcription of every phase.
     variable_names : tuple of str
         The decisions: shared ones by name, a phase's own as ``"phase.name"``.
     parameter_names : tuple of str
         The parameters (shared, and the phases' by name).
     n_variables, n_constraints : int
         Size of the NLP.
-    last : MultiPhaseSolution or None
-        The previous solution, the warm start of the next solve.
+    core : NLPCore
+        The one NLP and its Ipopt instances (:mod:`aerotraj.ocp.nlp`).
     """
 
     def __init__(self, problem, *, tol: float = 1e-8, ipopt: Mapping | None = None,
                  scaling=True):
         self.problem = problem
         self.scaling = scaling_mode(scaling)
-        self.phases = {n: CollocationSolver(p, nlp=False, scaling=scaling) for n, p in problem.phases.items()}
+        self.phases = {n: PhaseTranscription(p, scaling=scaling) for n, p in problem.phases.items()}
         self._layout()
-        self._sense = self._common_sense()
+        self.sense = self._common_sense()
         blocks = [self._phase_block(n, b) for n, ps in self.phases.items() for b in ps.blocks]
         link_blocks, self._link_rows = self._link_blocks()
         blocks += link_blocks
         nlp, derivatives = assemble_nlp(blocks, self.n_variables, len(self.parameter_names))
-        self._lbg = np.concatenate([ps._lbg for ps in self.phases.values()] + [r[0] for r in self._link_rows])
-        self._ubg = np.concatenate([ps._ubg for ps in self.phases.values()] + [r[1] for r in self._link_rows])
-        self.n_constraints = self._lbg.size
-        self._objectives = self._phase_objectives(blocks)
-        opts = {"print_time": False, "no_nlp_grad": True, "calc_lam_p": False, "ipopt.tol": float(tol)}
-        user = dict(ipopt or {})
-        opts.update({f"ipopt.{k}": v for k, v in {**IPOPT_DEFAULTS, **user}.items()})
-        self.options = opts
-        self._nlp = (nlp, derivatives)
-        self._ipopt_nlp = scaled_nlp(nlp, derivatives) if self.scaling else self._nlp
-        self._solver = BufferedCall(ca.nlpsol("multiphase", "ipopt", self._ipopt_nlp[0],
-                                              {**opts, **self._ipopt_nlp[1]}))
-        self._warm_options = {**opts, **{f"ipopt.{k}": v for k, v in {**IPOPT_WARM, **user}.items()}}
-        self._warm_solver = None
-        self._scales: Scales | None = None
-        self._name_scales: dict = {}
-        self.last: MultiPhaseSolution | None = None
+        self.lbg = np.concatenate([ps.lbg for ps in self.phases.values()] + [r[0] for r in self._link_rows])
+        self.ubg = np.concatenate([ps.ubg for ps in self.phases.values()] + [r[1] for r in self._link_rows])
+        self.n_constraints = self.lbg.size
+        self.phase_objectives = self._phase_objectives(blocks)
+        self.core = NLPCore(nlp, derivatives, name="multiphase", tol=tol, ipopt=ipopt, scaling=self.scaling)
+        self.options = self.core.options
 
     # -- layout ------------------------------------------------------------------------
     def _layout(self) -> None:
@@ -118,20 +133,20 @@ class MultiPhaseSolver:
         self.parameter_names = tuple(params)
         self._declared = {n: self._declaration(n) for n in params}
         offset, row = len(names), 0
-        self._wmap, self._pmap, self._rows = {}, {}, {}
+        self.variable_map, self.parameter_map, self.row_map = {}, {}, {}
         for pname, ps in self.phases.items():
             dec = [names.index(n if n in shared else f"{pname}.{n}") for n in ps.variable_names]
             n_own = ps.n_variables - len(dec)
-            self._wmap[pname] = np.concatenate([dec, offset + np.arange(n_own)]).astype(int)
-            self._pmap[pname] = np.array([params.index(n) for n in ps.parameter_names], dtype=int)
-            self._rows[pname] = np.arange(row, row + ps.n_constraints)
+            self.variable_map[pname] = np.concatenate([dec, offset + np.arange(n_own)]).astype(int)
+            self.parameter_map[pname] = np.array([params.index(n) for n in ps.parameter_names], dtype=int)
+            self.row_map[pname] = np.arange(row, row + ps.n_constraints)
             offset += n_own
             row += ps.n_constraints
         self.n_variables = offset
-        self._lbx, self._ubx = np.full(offset, -np.inf), np.full(offset, np.inf)
+        self.lbx, self.ubx = np.full(offset, -np.inf), np.full(offset, np.inf)
         for pname, ps in self.phases.items():
-            self._lbx[self._wmap[pname]] = ps._lbx
-            self._ubx[self._wmap[pname]] = ps._ubx
+            self.lbx[self.variable_map[pname]] = ps.lbx
+            self.ubx[self.variable_map[pname]] = ps.ubx
 
     def _declaration(self, name: str) -> tuple:
         """``(Var, symbol, default)`` of a parameter: the first phase's with a finite default."""
@@ -150,15 +165,15 @@ class MultiPhaseSolver:
         """A phase's block on the global variable and parameter vectors."""
         v, P, c = ca.SX.sym("v", b.index.shape[0]), ca.SX.sym("P", len(self.parameter_names)), \
             ca.SX.sym("c", b.consts.shape[0])
-        g, f = b.fn(v, P[self._pmap[pname].tolist()], c)
+        g, f = b.fn(v, P[self.parameter_map[pname].tolist()], c)
         fn = ca.Function(f"{pname}_{b.fn.name()}", [v, P, c], [g, f])
-        return Block(fn, self._wmap[pname][b.index], b.consts, b.linear)
+        return Block(fn, self.variable_map[pname][b.index], b.consts, b.linear)
 
     def _theta(self, pname: str, P: ca.SX) -> ca.SX:
         """A phase's ``[decisions; parameters]`` from the global decision symbols and parameters ``P``."""
         ps = self.phases[pname]
         decs = [ps.problem.variables[n].symbol for n in ps.variable_names]
-        return ca.vertcat(*decs, P[self._pmap[pname].tolist()])
+        return ca.vertcat(*decs, P[self.parameter_map[pname].tolist()])
 
     def _decision_symbols(self) -> ca.SX:
         syms = [self.problem.variables[n].symbol for n in self.problem.variables]
@@ -169,10 +184,10 @@ class MultiPhaseSolver:
     def _end_indices(self, pname: str, side: str) -> np.ndarray:
         """Global indices of a phase's states and controls at its first or last point."""
         ps = self.phases[pname]
-        n_dec, nx, ncol, nu, ncu = ps._shape
+        n_dec, nx, ncol, nu, ncu = ps.shape
         col, ucol = (0, 0) if side == "start" else (ncol - 1, ncu - 1)
         local = np.concatenate([n_dec + col * nx + np.arange(nx), n_dec + nx * ncol + ucol * nu + np.arange(nu)])
-        return self._wmap[pname][local.astype(int)]
+        return self.variable_map[pname][local.astype(int)]
 
     def _link_blocks(self):
         """One block per link (rows only), its bounds and the scale group of every row."""
@@ -196,8 +211,8 @@ class MultiPhaseSolver:
                                                 names))
                 exprs, kept = [], []
                 for n in names:
-                    jump = link.jump.get(n, 0.0)
-                    e = start[n] - end[n] - (jump if isinstance(jump, ca.SX) else ca.SX(float(jump)))
+                    jump = _jump_value(link, n, end)
+                    e = start[n] - end[n] - jump
                     if not ca.simplify(e).is_zero():
                         exprs.append(e)
                         kept.append(n)
@@ -222,6 +237,13 @@ class MultiPhaseSolver:
             subs_from, subs_to = self._parameter_substitution(P)
             g = ca.substitute(g, subs_from, subs_to)
             v = ca.vertcat(xa, ua, xb, ub, dec)
+            known = {s.element_hash() for s in ca.symvar(ca.vertcat(v, P))}
+            stray = [str(s) for s in ca.symvar(g) if s.element_hash() not in known]
+            if stray:
+                raise ProblemError(f"link {link.before!r} → {link.after!r} uses {stray[0]!r}, which is neither a "
+                                   f"point of the two phases nor a shared variable or parameter: write a jump of "
+                                   f"the end point as a callable, jump={{name: lambda end: ...}} (end holds "
+                                   f"{', '.join(end)}), and share variables with MultiPhaseProblem.variable()")
             fn = ca.Function(f"link_{link.before}_{link.after}", [v, P, ca.SX.sym("c", 0)], [g, ca.SX(0)])
             index = np.concatenate([self._end_indices(link.before, "end"), self._end_indices(link.after, "start"),
                                     np.arange(n_dec)]).astype(int)
@@ -233,7 +255,7 @@ class MultiPhaseSolver:
         """Every phase's parameter symbols and their entries of the global parameter vector ``P``."""
         seen, src, dst = set(), [], []
         for pname, ps in self.phases.items():
-            for name, j in zip(ps.parameter_names, self._pmap[pname]):
+            for name, j in zip(ps.parameter_names, self.parameter_map[pname]):
                 sym = ps.problem.parameters[name][1]
                 if sym.element_hash() not in seen:
                     seen.add(sym.element_hash())
@@ -277,13 +299,13 @@ class MultiPhaseSolver:
         previous = None
         for pname, ps in self.phases.items():
             mine = guess.get(pname)
-            p_local = p[self._pmap[pname]]
+            p_local = p[self.parameter_map[pname]]
             if mine is None or isinstance(mine, Mapping):
                 mine = {**shared, **dict(mine or {})}
                 if previous is not None:
                     mine = self._continued(pname, ps, mine, previous, p, shared)
             x = initial_guess(ps, mine, p_local)
-            w[self._wmap[pname]] = x
+            w[self.variable_map[pname]] = x
             previous = (pname, x)
         w[:len(shared)] = list(shared.values())
         return w
@@ -295,19 +317,20 @@ class MultiPhaseSolver:
         m = ps.problem.model
         before, x_prev = previous
         prev = self.phases[before]
-        p_local = p[self._pmap[pname]]
+        p_local = p[self.parameter_map[pname]]
         decisions = np.array([float(given.get(n, d.guess)) for n, d in ps.problem.variables.items()])
         s0, sf = ps.span_values(decisions, p_local)
         dec_prev, Z_prev, _ = prev.unpack(x_prev)
         point = dict(zip(prev.problem.model.state_names, Z_prev[:, -1]))
-        point[prev.problem.model.independent.name] = prev.span_values(dec_prev, p[self._pmap[before]])[1]
+        point[prev.problem.model.independent.name] = prev.span_values(dec_prev, p[self.parameter_map[before]])[1]
         for link in self.problem.links:
             if link.before == before and link.after == pname:
                 for n, jump in link.jump.items():
-                    point[n] = point.get(n, np.nan) + self._shared_value(jump, shared, p)
+                    value = jump(dict(point)) if callable(jump) else self._shared_value(jump, shared, p)
+                    point[n] = point.get(n, np.nan) + float(value)
         theta = np.concatenate([decisions, p_local])
         x0 = np.array([point.get(n, np.nan) for n in m.state_names])
-        x0[ps._fixed_states] = np.asarray(ps._fixed_values(theta)).reshape(-1)
+        x0[ps.fixed_states] = np.asarray(ps.fixed_values(theta)).reshape(-1)
         missing = [n for n, v in zip(m.state_names, x0) if not np.isfinite(v) and n not in given]
         if missing:
             raise ProblemError(f"phase {pname!r}: no guess of state {missing[0]!r} (neither an initial condition "
@@ -340,41 +363,45 @@ class MultiPhaseSolver:
         f = ca.Function("shared_value", [ca.vertcat(*syms)] if syms else [ca.SX(0, 1)], [expr])
         return float(f(values))
 
-    def _scales_for(self, w0) -> Scales:
-        if self._scales is None:
-            S, R = np.ones(self.n_variables), np.ones(self.n_constraints)
-            for pname, ps in self.phases.items():
-                names = ps.name_scales(w0[self._wmap[pname]])
-                self._name_scales[pname] = names
-                S[self._wmap[pname]] = ps.variable_scales(names)
-                R[self._rows[pname]] = ps.row_scales(names)
-            link_scales = []
-            for lo, hi, scale, link, names in self._link_rows:
-                link_scales += [s if s is not None else self._name_scales[link.after].get(n)
-                                or self._name_scales[link.before].get(n) or 1.0 for s, n in zip(scale, names)]
-            if link_scales:
-                R[-len(link_scales):] = link_scales
-            self._scales = Scales(S, R, 1.0)
-        return self._scales
+    def scales_for(self, w0) -> tuple[dict, Scales]:
+        """The scales of a solve from the statement and its own starting point ``w0``.
+
+        Returns ``{phase: {name: scale}}`` and the :class:`~aerotraj.ocp.scaling.Scales`
+        of every variable and row (a link row by its expression's bounds, or the scale of
+        the state it joins).
+
+        Parameters
+        ----------
+        w0 : ndarray
+            The starting point of the solve.
+        """
+        S, R = np.ones(self.n_variables), np.ones(self.n_constraints)
+        names = {}
+        for pname, ps in self.phases.items():
+            names[pname] = ps.name_scales(w0[self.variable_map[pname]])
+            S[self.variable_map[pname]] = ps.variable_scales(names[pname])
+            R[self.row_map[pname]] = ps.row_scales(names[pname])
+        link_scales = []
+        for lo, hi, scale, link, link_names in self._link_rows:
+            link_scales += [s if s is not None else names[link.after].get(n) or names[link.before].get(n) or 1.0
+                            for s, n in zip(scale, link_names)]
+        if link_scales:
+            R[-len(link_scales):] = link_scales
+        return names, Scales(S, R, 1.0)
 
     @property
     def scales(self) -> dict:
-        """The scales of every phase's names, ``{phase: {name: scale}}``, fixed by the first solve."""
+        """The scales the statement alone gives every phase's names, ``{phase: {name: scale}}``.
+
+        Names only a starting point can size are ``None``; a solve's own scales are
+        :attr:`MultiPhaseSolution.scales`. Empty without scaling.
+        """
         if not self.scaling:
             return {}
-        if self._scales is None:
-            return {n: ps.name_scales() for n, ps in self.phases.items()}
-        return {n: dict(s) for n, s in self._name_scales.items()}
-
-    def _warm(self):
-        if self._warm_solver is None:
-            nlp, derivatives = self._ipopt_nlp
-            self._warm_solver = BufferedCall(ca.nlpsol("multiphase_warm", "ipopt", nlp,
-                                                       {**self._warm_options, **derivatives}))
-        return self._warm_solver
+        return {n: ps.name_scales() for n, ps in self.phases.items()}
 
     def solve(self, parameters: Mapping | None = None, *, guess: Mapping | None = None,
-              warm: bool = True) -> "MultiPhaseSolution":
+              start=None) -> "MultiPhaseSolution":
         """Solve the one NLP of all phases.
 
         Parameters
@@ -387,33 +414,24 @@ class MultiPhaseSolver:
             Solution), and shared decision guesses by name. A phase without a guess (or
             with a mapping that leaves states out) is simulated from the previous
             phase's guessed end (after the links' jumps), with its own initial
-            conditions. ``None``: the previous solution if ``warm``, else all simulated.
-        warm : bool
-            Start from the previous solution's primal-dual point when ``guess`` is None.
+            conditions. ``None``: all simulated (never an earlier answer).
+        start : MultiPhaseSolution or mapping, optional
+            The one way to warm-start: a previous solution of this solver starts Ipopt
+            from its primal-dual point; a mapping is a guess, as ``guess=``.
 
         Returns
         -------
         MultiPhaseSolution
+            It depends on the arguments only.
         """
         p = self.parameter_vector(parameters)
-        warm_start = guess is None and warm and self.last is not None
-        if warm_start:
-            x0, lam_x, lam_g, ipopt = self.last.nlp["x"], self.last.nlp["lam_x"], self.last.nlp["lam_g"], self._warm()
-        else:
-            x0 = self._guess(guess, p)
-            lam_x, lam_g, ipopt = np.zeros(self.n_variables), np.zeros(self.n_constraints), self._solver
-        args = dict(x0=x0, p=p, lbx=self._lbx, ubx=self._ubx, lbg=self._lbg, ubg=self._ubg, lam_x0=lam_x,
-                    lam_g0=lam_g)
-        tic = time.perf_counter()
-        if self.scaling:
-            scales = self._scales_for(x0)
-            nlp = scales.natural_result(ipopt.named(**scales.scaled_arguments(**args)))
-        else:
-            nlp = ipopt.named(**args)
-        elapsed = time.perf_counter() - tic
-        stats = {**ipopt.stats(), "solver": "ipopt"}
-        self.last = MultiPhaseSolution(self, nlp, stats, p, elapsed)
-        return self.last
+        guess, warm = start_point(start, guess, self)
+        x0 = warm[0] if warm is not None else self._guess(guess, p)
+        names, scales = self.scales_for(x0) if self.scaling else ({}, None)
+        result = self.core.solve(x0=x0, p=p, lbx=self.lbx, ubx=self.ubx, lbg=self.lbg, ubg=self.ubg,
+                                 scales=scales, multipliers=None if warm is None else warm[1])
+        return MultiPhaseSolution(self, result.nlp, result.stats, p, result.elapsed, scales=names,
+                                  row_scales=result.row_scales)
 
 
 class MultiPhaseSolution:
@@ -435,9 +453,15 @@ class MultiPhaseSolution:
         The parameter vector of the solve.
     solve_time : float
         Wall time of the solve [s].
+    scales : dict, optional
+        ``{phase: {name: scale}}`` of this solve.
+    row_scales : ndarray, optional
+        The scale of every constraint row in this solve.
 
     Attributes
     ----------
+    scales : dict
+        ``{phase: {name: scale}}`` Ipopt used in this solve (empty without scaling).
     phases : dict of str to Solution
         Per phase (also ``solution[name]``): trajectory, ``final``, ``verify()`` …
     success : bool
@@ -452,27 +476,29 @@ class MultiPhaseSolution:
     parameters : dict
         Parameter values by name.
     nlp : dict
-        Raw NLP result (natural units), the warm start of a re-solve.
+        Raw NLP result (natural units), what ``solve(start=this)`` warm-starts from.
     """
 
-    def __init__(self, solver: MultiPhaseSolver, nlp: dict, stats: dict, data: np.ndarray, solve_time: float):
+    def __init__(self, solver: MultiPhaseSolver, nlp: dict, stats: dict, data: np.ndarray, solve_time: float,
+                 scales=None, row_scales=None):
         self.solver, self.nlp, self.stats = solver, nlp, dict(stats)
+        self.scales = {n: dict(v) for n, v in (scales or {}).items()}
         self.solve_time = float(solve_time)
         self.status = str(stats.get("return_status", "unknown"))
         self.iterations = int(stats.get("iter_count", 0))
         x = np.asarray(nlp["x"]).reshape(-1)
-        f = solver._objectives(x, data)[0]
+        f = solver.phase_objectives(x, data)[0]
         self.phases: dict[str, Solution] = {}
         for k, (pname, ps) in enumerate(solver.phases.items()):
-            rows = solver._rows[pname]
-            local = {"x": x[solver._wmap[pname]], "f": np.array([f[k]]), "g": nlp["g"][rows],
-                     "lam_x": nlp["lam_x"][solver._wmap[pname]], "lam_g": nlp["lam_g"][rows]}
-            row_scales = None if solver._scales is None else solver._scales.g[rows]
-            self.phases[pname] = Solution(ps, local, stats, data[solver._pmap[pname]], solve_time,
-                                          row_scales=row_scales, options=solver.options)
+            rows = solver.row_map[pname]
+            local = {"x": x[solver.variable_map[pname]], "f": np.array([f[k]]), "g": nlp["g"][rows],
+                     "lam_x": nlp["lam_x"][solver.variable_map[pname]], "lam_g": nlp["lam_g"][rows]}
+            self.phases[pname] = Solution(ps, local, stats, data[solver.parameter_map[pname]], solve_time,
+                                          row_scales=None if row_scales is None else row_scales[rows],
+                                          options=solver.options, scales=self.scales.get(pname))
         self.variables = dict(zip(solver.variable_names, x[:len(solver.variable_names)].tolist()))
         self.parameters = dict(zip(solver.parameter_names, np.asarray(data, dtype=float).tolist()))
-        self.objective = solver._sense * float(np.sum(f))
+        self.objective = solver.sense * float(np.sum(f))
         converged = self.status in CONVERGED
         bad = [f"phase {n!r}: {s.message}" for n, s in self.phases.items() if converged and not s.success]
         self.success = converged and not bad

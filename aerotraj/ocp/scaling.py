@@ -41,8 +41,9 @@ shuttle reentry (``tests/test_ocp_scaling.py``): sizing the angles by their valu
 (−5° for the flight path angle) instead of their bounds took 87–250 Ipopt iterations
 and found a local optimum where the bound rule takes 81; a placeholder bound (a free
 range below 1e6 ft, values 1.4e3 ft) sizing the range loosened the vacuum maximum range
-from 3e-10° to 2e-7°. The first solve fixes the scales; warm re-solves keep them, so a
-sequence of re-solves sees one NLP.
+from 3e-10° to 2e-7°. Each solve sizes its names from the statement and its own
+starting point (for ``solve(start=previous)``, the previous answer), so the scales, like
+the answer, depend on the solve's arguments only.
 
 The wrapped NLP (:func:`scaled_nlp`) calls the block-assembled derivative functions of
 :mod:`aerotraj.ocp.blocks` at ``S w̃`` and rescales their results: ``∇f̃ = S ∇f / F``,
@@ -63,7 +64,8 @@ import numpy as np
 
 from .errors import ProblemError
 
-__all__ = ["Scales", "scaled_nlp", "name_scale", "scaling_mode", "check_scale", "SCALE_RANGE", "NEGLIGIBLE", "PLACEHOLDER"]
+__all__ = ["Scales", "scaled_nlp", "name_scale", "scaling_mode", "check_scale", "SCALE_RANGE", "NEGLIGIBLE",
+           "PLACEHOLDER"]
 
 #: The user scales accepted: a scale's square (in the scaled Hessian) stays far inside double range.
 SCALE_RANGE = (1e-30, 1e30)

@@ -102,8 +102,8 @@ class Solution:
     """An optimal-control solution (in the style of scipy's ``OptimizeResult``).
 
     Made by :meth:`CollocationSolver.solve` from the ``solver`` that produced it, the
-    raw ``nlp`` result and ``stats`` of the NLP solver, the ``data`` vector it was solved
-    for, its wall ``solve_time`` [s] and a ``note`` for the message (why Ipopt rather
+    raw ``nlp`` result and ``stats`` of the NLP solver, the parameter vector it was
+    solved for, its wall ``solve_time`` [s] and a ``note`` for the message (why Ipopt rather
     than Newton, for instance).
 
     Parameters
@@ -115,7 +115,8 @@ class Solution:
     stats : dict
         Statistics of the NLP solver.
     data : ndarray
-        The problem-parameter vector it was solved for.
+        The parameter vector it was solved for (problem and model parameters, in the
+        solver's ``parameter_names`` order).
     solve_time : float
         Wall time of the solver call [s].
     note : str
@@ -125,9 +126,15 @@ class Solution:
         :mod:`aerotraj.ocp.verdict`); ones if None.
     options : dict, optional
         The NLP solver's options (the iteration cap a failure message names).
+    scales : dict, optional
+        The scale of every name in this solve (:mod:`aerotraj.ocp.scaling`).
 
     Attributes
     ----------
+    scales : dict
+        The scale of every state, control and decision Ipopt used in this solve (sized
+        by the statement and this solve's own starting point); empty without scaling
+        or for a Newton solve.
     success : bool
         The solver converged, every initial and final condition holds in natural units
         relative to its own size, and every model guard holds along the solution
@@ -144,18 +151,18 @@ class Solution:
         Ipopt iterations, or Newton iterations (Jacobian evaluations).
     objective : float
         Value of the stated objective (terminal + integral, with its sign as stated).
+    variables : dict
+        Decision variables by name.
     parameters : dict
-        Decision parameters by name.
-    data : dict
-        The problem parameters (and model parameters) the solve used.
+        The problem parameters (and model parameters) the solve used, by name.
     stats : dict
         Solver statistics: ``solver.stats()`` of Ipopt with ``"solver": "ipopt"`` (and
         ``"newton"``: the statistics of a Newton attempt that failed), or those of
         Newton (``"solver": "newton"``, ``linear_solver``, ``iter_count``, ``residual``).
     nlp : dict
-        Raw NLP result (``x``, ``f``, ``g``, ``lam_x``, ``lam_g``), the warm start of a
-        re-solve (a Newton solution has zero multipliers, those of a problem without
-        objective).
+        Raw NLP result (``x``, ``f``, ``g``, ``lam_x``, ``lam_g``), what
+        ``solve(start=this)`` warm-starts from (a Newton solution has zero multipliers,
+        those of a problem without objective).
     solve_time : float
         Wall time of the solver call [s].
     solver : CollocationSolver
@@ -166,8 +173,9 @@ class Solution:
     """
 
     def __init__(self, solver, nlp: dict, stats: dict, data: np.ndarray, solve_time: float, note: str = "",
-                 row_scales=None, options=None):
+                 row_scales=None, options=None, scales=None):
         self.solver = solver
+        self.scales = dict(scales or {})
         self.nlp = nlp
         self.refinement = None
         self.stats = dict(stats)
@@ -182,7 +190,7 @@ class Solution:
         self.variables = dict(zip(solver.variable_names, self._decisions.tolist()))
         self.parameters = dict(zip(solver.parameter_names, self._data.tolist()))
         self.objective = prob.sense * float(nlp["f"][0])
-        start, end, bad = solver._post(nlp["x"], self._data)
+        start, end, bad = solver.post(nlp["x"], self._data)
         self.start, self.end = float(start[0]), float(end[0])
         converged = bool(stats.get("success", False)) if newton else self.status in CONVERGED
         unmet = solver.unmet_conditions(nlp["g"], self._theta, row_scales)

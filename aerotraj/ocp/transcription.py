@@ -13,7 +13,10 @@ at once with ``Function.map``: no Python loop over intervals. Its derivatives ar
 once on the single interval and mapped too (:mod:`aerotraj.ocp.blocks`). The NLP is
 built once, with the problem parameters (model parameters and
 :meth:`OptimalControlProblem.parameter`) as NLP parameters, so a re-solve for new data never
-rebuilds; a second Ipopt instance on the same functions does the warm-started re-solves.
+rebuilds. :class:`PhaseTranscription` is one phase's part (layout, blocks, scales);
+:class:`CollocationSolver` assembles it into one NLP solved by
+:class:`~aerotraj.ocp.nlp.NLPCore`, as a multi-phase problem assembles several. A solver
+keeps no answer: ``solve(..., start=previous)`` is the one warm start.
 
 A square problem (as many equality constraints as variables, no objective — a target
 problem such as the bow elevation) can also be solved by Newton's method on the same
@@ -25,7 +28,6 @@ produced it.
 from __future__ import annotations
 
 import math
-import time
 from typing import Mapping
 
 import casadi as ca
@@ -36,42 +38,19 @@ from ._resimulation import interval_flow
 from .blocks import Block, assemble_nlp
 from .guess import initial_guess
 from .newton import SquareNewton, square_reason
+from .nlp import IPOPT_DEFAULTS, IPOPT_WARM, NLPCore
 from .errors import ProblemError
-from .scaling import Scales, name_scale, scaled_nlp, scaling_mode
+from .scaling import Scales, name_scale, scaling_mode
 from .solution import Solution
 from .verdict import largest_violation, unmet_conditions
 
-__all__ = ["CollocationSolver", "IPOPT_DEFAULTS", "IPOPT_WARM", "SOLVERS", "parameter_values"]
+__all__ = ["PhaseTranscription", "CollocationSolver", "IPOPT_DEFAULTS", "IPOPT_WARM", "SOLVERS", "parameter_values",
+           "start_point"]
 
 #: Values of ``solver=``: ``"ipopt"`` always; ``"newton"`` on a square problem (Ipopt if
 #: it is not square or Newton fails); ``"auto"``: Newton for the warm re-solves of a square
 #: problem, Ipopt for everything else.
 SOLVERS = ("ipopt", "newton", "auto")
-
-#: Ipopt options of every solve unless overridden (quiet; exact Hessian; MUMPS is the
-#: only linear solver here, and its scaling passes cost more than they give on these
-#: small, well-scaled KKT systems).
-IPOPT_DEFAULTS = {
-    "print_level": 0,
-    "sb": "yes",
-    "hessian_approximation": "exact",
-    "mumps_permuting_scaling": 0,
-    "mumps_scaling": 0,
-    "max_iter": 200,
-}
-
-#: Extra Ipopt options of a warm re-solve: start from the previous primal-dual point,
-#: barely pushed off its bounds, with a small barrier parameter.
-IPOPT_WARM = {
-    "warm_start_init_point": "yes",
-    "warm_start_bound_push": 1e-9,
-    "warm_start_bound_frac": 1e-9,
-    "warm_start_slack_bound_push": 1e-9,
-    "warm_start_slack_bound_frac": 1e-9,
-    "warm_start_mult_bound_push": 1e-11,
-    "mu_init": 1e-9,
-}
-
 
 def parameter_values(parameters: Mapping | None, declared: Mapping, decisions=()) -> np.ndarray:
     """The NLP parameter vector: values by name, declared defaults for the rest.
@@ -105,60 +84,44 @@ def parameter_values(parameters: Mapping | None, declared: Mapping, decisions=()
     return np.array(values)
 
 
-class CollocationSolver:
-    """The transcribed NLP of a problem, with an Ipopt solver created once.
+class PhaseTranscription:
+    """The direct-collocation transcription of one phase: its layout, blocks and scales.
+
+    What one phase contributes to an NLP — the NLP variables' layout (decisions, states
+    at every column, controls at every control point), the interval and boundary
+    blocks with their row bounds, the variable bounds, and the rule that sizes every
+    variable and row (:mod:`aerotraj.ocp.scaling`) — and the numeric helpers a
+    :class:`~aerotraj.ocp.solution.Solution` reads its answer with. Solving is not its
+    job: :class:`CollocationSolver` (one phase) and
+    :class:`~aerotraj.ocp.multiphase_solver.MultiPhaseSolver` (many) assemble the blocks
+    into one NLP and solve it with :class:`~aerotraj.ocp.nlp.NLPCore`.
 
     Parameters
     ----------
     problem : OptimalControlProblem
         The validated statement.
-    tol : float
-        Ipopt's convergence tolerance (scaled NLP error). The default, Ipopt's own
-        1e-8, ends the bow-elevation solve one Newton step earlier than 1e-10 with the
-        same elevation to 1e-9°: the discretisation, not the solver, sets the error.
-    ipopt : mapping, optional
-        Further Ipopt options (without the ``ipopt.`` prefix), overriding
-        :data:`IPOPT_DEFAULTS`.
-    solver : {"ipopt", "newton", "auto"}
-        Default of :meth:`solve`'s ``solver``.
-    newton_tol : float
-        Newton's tolerance on the largest scaled residual (rows scaled by the magnitude
-        of their state, at least 1; see :mod:`aerotraj.ocp.newton`).
-    linear_solver : str
-        CasADi sparse linear solver of the Newton steps (``"qr"``; ``"csparse"``).
     scaling : bool or {"auto", "none"}
         ``True``/``"auto"`` (default): Ipopt solves the NLP in scaled variables, rows and
         objective (:mod:`aerotraj.ocp.scaling`; user scales by name from
         :meth:`OptimalControlProblem.scale`); ``False``/``"none"``: in natural units.
-    nlp : bool
-        ``False``: transcribe only, without assembling the NLP or creating a solver: the
-        phase of a :class:`~aerotraj.ocp.multiphase.MultiPhaseProblem`, whose one NLP
-        assembles the blocks of every phase. Its :meth:`solve` is then unavailable.
 
     Attributes
     ----------
     problem : OptimalControlProblem
     n_variables, n_constraints : int
-        Size of the NLP.
-    last : Solution or None
-        The previous solution, the warm start of the next :meth:`solve`.
-    default_solver : str
-        The ``solver`` option.
-    square : bool
-        The NLP is a square system of equations (as many equality constraints as
-        variables, no inequality, no objective, no fixed variable): Newton applies.
-    square_reason : str
-        Why it is not square ("" if it is).
+        Size of the phase's part of the NLP.
+    blocks : list of Block
+        Its interval and boundary blocks (:mod:`aerotraj.ocp.blocks`).
+    lbg, ubg, lbx, ubx : ndarray
+        Bounds of its rows and variables.
+    shape : tuple of int
+        ``(decisions, nx, state columns, nu, control points)``.
     scaling : bool
         Ipopt sees the scaled NLP.
     """
 
-    def __init__(self, problem, *, tol: float = 1e-8, ipopt: Mapping | None = None,
-                 solver: str = "ipopt", newton_tol: float = 1e-12, linear_solver: str = "qr",
-                 scaling=True, nlp: bool = True):
-        self.default_solver = self._check_solver(solver)
+    def __init__(self, problem, *, scaling=True):
         self.scaling = scaling_mode(scaling)
-        self._newton_options = {"tol": float(newton_tol), "linear_solver": linear_solver}
         self.problem = problem
         m, sch, ctrl = problem.model, problem.scheme, problem.control
         d, N, nx, nu = sch.degree, problem.intervals, m.nx, m.nu
@@ -171,7 +134,7 @@ class CollocationSolver:
         theta = ca.vertcat(P, D)
         ncol = N * (d + 1) + 1
         n_dec = len(self.variable_names)
-        self._span = ca.Function("span", [theta], [problem.start, problem.end])
+        self.span_function = ca.Function("span", [theta], [problem.start, problem.end])
 
         # pointwise expressions: path bounds and integrand
         x, u, s = m.x, m.u, m.s
@@ -207,51 +170,21 @@ class CollocationSolver:
             for side, conds in (("initial", problem.initial_conditions), ("final", problem.final_conditions))}
         terminal = ca.Function("terminal", [x, u, s, theta], [problem.terminal_cost])
         self.blocks, lbg, ubg = self._blocks(interval, pointwise, terminal)
-        self._lbg, self._ubg = np.concatenate(lbg), np.concatenate(ubg)
-        self._lbx, self._ubx = self._variable_bounds(ncol)
-        self.n_variables, self.n_constraints = n_dec + nx * ncol + nu * ncu, self._lbg.size
-        self._shape = (len(self.variable_names), nx, ncol, nu, ncu)
+        self.lbg, self.ubg = np.concatenate(lbg), np.concatenate(ubg)
+        self.lbx, self.ubx = self._variable_bounds(ncol)
+        self.n_variables, self.n_constraints = n_dec + nx * ncol + nu * ncu, self.lbg.size
+        self.shape = (len(self.variable_names), nx, ncol, nu, ncu)
         self._column_interval = np.minimum(np.arange(ncol) // (d + 1), N - 1)
         self._column_controls = self._column_control_points(ncol) if k else None
         self._guards = m.guard_function.map(ncol) if m.guards else None
         self._theta_to_p = ca.Function("model_p", [theta], [m.p])
         fixed = [(self._plain(c.expr), c) for c in problem.initial_conditions if c.lower == c.upper]
         fixed = [(kind_i[1], c) for kind_i, c in fixed if kind_i is not None and kind_i[0] == "state"]
-        self._fixed_states = [i for i, _ in fixed]
-        self._fixed_values = ca.Function("fixed_x0", [theta], [ca.vertcat(*[c.offset + c.lower for _, c in fixed])
+        self.fixed_states = [i for i, _ in fixed]
+        self.fixed_values = ca.Function("fixed_x0", [theta], [ca.vertcat(*[c.offset + c.lower for _, c in fixed])
                                                                if fixed else ca.SX(0, 1)])
-        self._post = self._post_function(ncol)
+        self.post = self._post_function(ncol)
         self._column_outputs = None
-        self._scales: Scales | None = None
-        self.last: Solution | None = None
-        self._nlp = None
-        self.square, self.square_reason = False, "it is a phase of a multi-phase problem"
-        if nlp:
-            self._create_solvers(tol, ipopt)
-
-    def _create_solvers(self, tol, ipopt) -> None:
-        """Assemble the NLP of the blocks and create its Ipopt solver (on the scaled NLP if ``scaling``)."""
-        nlp, derivatives = assemble_nlp(self.blocks, self.n_variables, len(self.parameter_names))
-        opts = {"print_time": False, "no_nlp_grad": True, "calc_lam_p": False, "ipopt.tol": float(tol)}
-        user = dict(ipopt or {})
-        opts.update({f"ipopt.{k}": v for k, v in {**IPOPT_DEFAULTS, **user}.items()})
-        self.options = opts
-        self._nlp = (nlp, derivatives)
-        self._ipopt_nlp = scaled_nlp(nlp, derivatives) if self.scaling else self._nlp
-        self._solver = BufferedCall(ca.nlpsol("ocp", "ipopt", self._ipopt_nlp[0], {**opts, **self._ipopt_nlp[1]}))
-        self._warm_options = {**opts, **{f"ipopt.{k}": v for k, v in {**IPOPT_WARM, **user}.items()}}
-        self._warm_solver = None
-        reason = square_reason(self.n_variables, self._lbg, self._ubg, self._lbx, self._ubx,
-                               not ca.depends_on(nlp["f"], nlp["x"]))
-        self.square, self.square_reason = reason is None, reason or ""
-        self._square_newton = None
-        self._zeros_x, self._zeros_g = np.zeros(self.n_variables), np.zeros(self.n_constraints)
-
-    @staticmethod
-    def _check_solver(solver):
-        if solver not in SOLVERS:
-            raise ProblemError(f"solver must be one of {', '.join(map(repr, SOLVERS))}, got {solver!r}")
-        return solver
 
     # -- construction helpers ----------------------------------------------------------
     def _column_control_points(self, ncol):
@@ -303,7 +236,7 @@ class CollocationSolver:
         p_index = np.arange(n_dec)
         Pv, Dv = ca.SX.sym("P", n_dec), ca.SX.sym("D", n_p)
         th = ca.vertcat(Pv, Dv)
-        s0, sf = self._span(th)
+        s0, sf = self.span_function(th)
         sense = prob.sense
 
         # interval i: v = [states at its d+1 points; state at the next mesh point; controls at its k+1
@@ -361,10 +294,10 @@ class CollocationSolver:
 
     def _post_function(self, ncol) -> ca.Function:
         """``(w, p) -> (start, end, violations per guard)``: what every Solution needs, in one call."""
-        n_dec, nx, _, nu, ncu = self._shape
+        n_dec, nx, _, nu, ncu = self.shape
         w, D = ca.SX.sym("w", self.n_variables), ca.SX.sym("p", len(self.parameter_names))
         th = ca.vertcat(w[:n_dec], D)
-        s0, sf = self._span(th)
+        s0, sf = self.span_function(th)
         bad = ca.SX(0, 1)
         if self._guards is not None:
             Z = ca.reshape(w[n_dec:n_dec + nx * ncol], nx, ncol)
@@ -384,7 +317,7 @@ class CollocationSolver:
         state, control or decision to that variable, any other condition to itself.
         """
         prob = self.problem
-        n_dec, nx, _, nu, _ = self._shape
+        n_dec, nx, _, nu, _ = self.shape
         d, N = prob.scheme.degree, prob.intervals
         npath = len(self._path_constraints())
         path = nx + nu + n_dec + np.arange(npath)
@@ -407,7 +340,7 @@ class CollocationSolver:
 
         Rows about no single variable (path constraints, conditions on expressions) have scale 1.
         """
-        n_dec, nx, ncol, nu, ncu = self._shape
+        n_dec, nx, ncol, nu, ncu = self.shape
         w = ca.SX.sym("w", self.n_variables)
         Z = ca.reshape(w[n_dec:n_dec + nx * ncol], nx, ncol)
         U = ca.reshape(w[n_dec + nx * ncol:], nu, ncu)
@@ -430,7 +363,7 @@ class CollocationSolver:
         """
         prob = self.problem
         m = prob.model
-        n_dec, nx, ncol, nu, ncu = self._shape
+        n_dec, nx, ncol, nu, ncu = self.shape
         user = prob.scales
         conds = {}
         for c in prob.initial_conditions + prob.final_conditions:
@@ -439,7 +372,7 @@ class CollocationSolver:
                 conds.setdefault(kind, []).extend([c.lower, c.upper])
         if x0 is not None:
             decisions, Z, U = self.unpack(x0)
-        lbx, ubx = self._lbx, self._ubx
+        lbx, ubx = self.lbx, self.ubx
         out = {}
         for kind, names, first, count in (("state", m.state_names, n_dec, ncol),
                                           ("control", m.control_names, n_dec + nx * ncol, ncu),
@@ -461,14 +394,12 @@ class CollocationSolver:
 
     @property
     def scales(self) -> dict:
-        """The scales Ipopt's variables use, by name (states, controls, decisions).
+        """The scales the statement alone gives the names (states, controls, decisions).
 
-        Fixed by the first solve (from the statement and its starting point); before it,
-        names only the starting point can size are ``None``. Empty without scaling.
+        Names only a starting point can size are ``None``; a solve sizes them from its
+        own starting point (:attr:`Solution.scales`). Empty without scaling.
         """
-        if not self.scaling:
-            return {}
-        return dict(self._name_scales) if self._scales is not None else self.name_scales()
+        return self.name_scales() if self.scaling else {}
 
     def row_scales(self, names: Mapping) -> np.ndarray:
         """The scale of every constraint row from the scales of the names (see :meth:`row_groups`).
@@ -497,18 +428,24 @@ class CollocationSolver:
             Scale of every state, control and decision by name (:meth:`name_scales`).
         """
         m = self.problem.model
-        _, _, ncol, _, ncu = self._shape
+        _, _, ncol, _, ncu = self.shape
         return self.pack([names[n] for n in self.variable_names],
                          np.repeat(np.array([[names[n]] for n in m.state_names]).reshape(-1, 1), ncol, axis=1),
                          np.repeat(np.array([[names[n]] for n in m.control_names]).reshape(-1, 1), ncu, axis=1))
 
-    def _scales_for(self, x0, p) -> Scales:
-        """The scales, fixed at the first solve from the statement and its starting point ``x0``."""
-        if self._scales is None:
-            self._name_scales = self.name_scales(x0)
-            self._scales = Scales(self.variable_scales(self._name_scales), self.row_scales(self._name_scales),
-                                  self.problem.objective_scale)
-        return self._scales
+    def scales_for(self, x0) -> tuple[dict, Scales]:
+        """The scales of a solve from the statement and its own starting point ``x0``.
+
+        Returns the scale of every name and the :class:`~aerotraj.ocp.scaling.Scales` of
+        every variable and row: a function of the statement and ``x0`` only.
+
+        Parameters
+        ----------
+        x0 : ndarray
+            The starting point of the solve.
+        """
+        names = self.name_scales(x0)
+        return names, Scales(self.variable_scales(names), self.row_scales(names), self.problem.objective_scale)
 
     def interval_flow(self, rtol: float, atol: float):
         """The CVODES flow over one mesh interval that :meth:`Solution.verify` uses.
@@ -523,14 +460,6 @@ class CollocationSolver:
         """
         return interval_flow(self.problem.model, self.problem.control, rtol=rtol, atol=atol)
 
-    def _newton(self) -> SquareNewton:
-        """The Newton solver of the square NLP, created on first use."""
-        if self._square_newton is None:
-            nlp, derivatives = self._nlp
-            self._square_newton = SquareNewton(nlp, derivatives["jac_g"], self._lbg, self._row_scale_function(),
-                                               **self._newton_options)
-        return self._square_newton
-
     def variable_name(self, i: int) -> str:
         """What NLP variable ``i`` is (``"theta0"``, ``"z_f at point 12 of 37"``, ``"control a in interval 3"``).
 
@@ -542,7 +471,7 @@ class CollocationSolver:
         i : int
             Index into the NLP vector.
         """
-        n_dec, nx, ncol, nu, ncu = self._shape
+        n_dec, nx, ncol, nu, ncu = self.shape
         m = self.problem.model
         if i < n_dec:
             return self.variable_names[i]
@@ -614,7 +543,7 @@ class CollocationSolver:
         data : ndarray
             Problem-parameter values, in ``parameter_names`` order.
         """
-        s0, sf = self._span(np.concatenate([decisions, data]))
+        s0, sf = self.span_function(np.concatenate([decisions, data]))
         return float(s0), float(sf)
 
     def unpack(self, w: np.ndarray):
@@ -627,7 +556,7 @@ class CollocationSolver:
         w : ndarray
             The NLP variable vector.
         """
-        n_dec, nx, ncol, nu, ncu = self._shape
+        n_dec, nx, ncol, nu, ncu = self.shape
         w = np.asarray(w, dtype=float).reshape(-1)
         Z = w[n_dec:n_dec + nx * ncol].reshape(ncol, nx).T
         U = w[n_dec + nx * ncol:].reshape(ncu, nu).T
@@ -724,10 +653,10 @@ class CollocationSolver:
         if self._column_outputs is None:
             prob = self.problem
             m = prob.model
-            n_dec, nx, ncol, nu, ncu = self._shape
+            n_dec, nx, ncol, nu, ncu = self.shape
             ws, D = ca.SX.sym("w", self.n_variables), ca.SX.sym("p", len(self.parameter_names))
             th = ca.vertcat(ws[:n_dec], D)
-            s0, sf = self._span(th)
+            s0, sf = self.span_function(th)
             Z = ca.reshape(ws[n_dec:n_dec + nx * ncol], nx, ncol)
             U = self.controls_at_columns(ca.reshape(ws[n_dec + nx * ncol:], nu, ncu))
             pts = s0 + (sf - s0) * ca.DM(self.points(0.0, 1.0)).T
@@ -772,7 +701,7 @@ class CollocationSolver:
             ``parameter_names``).
         """
         x0 = np.full(self.problem.model.nx, np.nan)
-        x0[self._fixed_states] = np.asarray(self._fixed_values(theta)).reshape(-1)
+        x0[self.fixed_states] = np.asarray(self.fixed_values(theta)).reshape(-1)
         return None if np.any(np.isnan(x0)) else x0
 
     def boundary_residuals(self, side: str, x, u, s, theta) -> np.ndarray:
@@ -833,19 +762,110 @@ class CollocationSolver:
         row_scales : array_like, optional
             The scale of every row (ones if None).
         """
-        return largest_violation(g, self._lbg, self._ubg, row_scales)
+        return largest_violation(g, self.lbg, self.ubg, row_scales)
 
     # -- solve ----------------------------------------------------------------------------
-    def _warm(self):
-        """The warm-start solver: same NLP and derivative functions, created on first use."""
-        if self._warm_solver is None:
-            nlp, derivatives = self._ipopt_nlp
-            warm = ca.nlpsol("ocp_warm", "ipopt", nlp, {**self._warm_options, **derivatives})
-            self._warm_solver = BufferedCall(warm)
-        return self._warm_solver
+def start_point(start, guess, owner):
+    """What a ``start=`` argument means: ``(guess, multipliers)`` of a solve.
 
-    def solve(self, parameters: Mapping | None = None, *, guess=None, bounds: Mapping | None = None,
-              warm: bool = True, solver: str | None = None) -> Solution:
+    A :class:`~aerotraj.ocp.solution.Solution` of the same solver (``owner``) is a warm
+    start: its primal point and multipliers. Anything else given as ``start`` (a
+    Solution of another mesh, a Trajectory, a guess mapping) is a guess, as ``guess=``.
+
+    Parameters
+    ----------
+    start : Solution, Trajectory, mapping or None
+        The ``start=`` argument.
+    guess : object or None
+        The ``guess=`` argument (at most one of the two).
+    owner : object
+        The solver being called.
+    """
+    if start is None:
+        return guess, None
+    if guess is not None:
+        raise ProblemError("give either guess= (a starting trajectory) or start= (a previous solution, or a "
+                           "guess), not both")
+    nlp = getattr(start, "nlp", None)
+    if getattr(start, "solver", None) is owner and isinstance(nlp, dict):
+        return None, (np.asarray(nlp["x"], dtype=float), (np.asarray(nlp["lam_x"]), np.asarray(nlp["lam_g"])))
+    return start, None
+
+
+class CollocationSolver(PhaseTranscription):
+    """A one-phase problem's NLP, built once, and its solvers (Ipopt; Newton for a square system).
+
+    The transcription (:class:`PhaseTranscription`) assembled into one NLP
+    (:func:`~aerotraj.ocp.blocks.assemble_nlp`) and solved by
+    :class:`~aerotraj.ocp.nlp.NLPCore` — the same core a multi-phase problem uses.
+    A solver holds no answer: every :meth:`solve` depends only on its arguments; pass
+    ``start=`` a previous solution to warm-start from it.
+
+    Parameters
+    ----------
+    problem : OptimalControlProblem
+        The validated statement.
+    tol : float
+        Ipopt's convergence tolerance (scaled NLP error). The default, Ipopt's own
+        1e-8, ends the bow-elevation solve one Newton step earlier than 1e-10 with the
+        same elevation to 1e-9°: the discretisation, not the solver, sets the error.
+    ipopt : mapping, optional
+        Further Ipopt options (without the ``ipopt.`` prefix), overriding
+        :data:`~aerotraj.ocp.nlp.IPOPT_DEFAULTS`.
+    solver : {"ipopt", "newton", "auto"}
+        Default of :meth:`solve`'s ``solver``.
+    newton_tol : float
+        Newton's tolerance on the largest scaled residual (rows scaled by the magnitude
+        of their state, at least 1; see :mod:`aerotraj.ocp.newton`).
+    linear_solver : str
+        CasADi sparse linear solver of the Newton steps (``"qr"``; ``"csparse"``).
+    scaling : bool or {"auto", "none"}
+        Automatic scaling (:class:`PhaseTranscription`).
+
+    Attributes
+    ----------
+    core : NLPCore
+        The assembled NLP and its Ipopt instances.
+    options : dict
+        Ipopt's options (``ipopt.`` prefixed).
+    default_solver : str
+        The ``solver`` option.
+    square : bool
+        The NLP is a square system of equations (as many equality constraints as
+        variables, no inequality, no objective, no fixed variable): Newton applies.
+    square_reason : str
+        Why it is not square ("" if it is).
+    """
+
+    def __init__(self, problem, *, tol: float = 1e-8, ipopt: Mapping | None = None,
+                 solver: str = "ipopt", newton_tol: float = 1e-12, linear_solver: str = "qr",
+                 scaling=True):
+        self.default_solver = self._check_solver(solver)
+        super().__init__(problem, scaling=scaling)
+        nlp, derivatives = assemble_nlp(self.blocks, self.n_variables, len(self.parameter_names))
+        self.core = NLPCore(nlp, derivatives, name="ocp", tol=tol, ipopt=ipopt, scaling=self.scaling)
+        self.options = self.core.options
+        reason = square_reason(self.n_variables, self.lbg, self.ubg, self.lbx, self.ubx,
+                               not ca.depends_on(nlp["f"], nlp["x"]))
+        self.square, self.square_reason = reason is None, reason or ""
+        self._newton_options = {"tol": float(newton_tol), "linear_solver": linear_solver}
+        self._square_newton = None
+
+    @staticmethod
+    def _check_solver(solver):
+        if solver not in SOLVERS:
+            raise ProblemError(f"solver must be one of {', '.join(map(repr, SOLVERS))}, got {solver!r}")
+        return solver
+
+    def _newton(self) -> SquareNewton:
+        """The Newton solver of the square NLP, created on first use (it holds no answer)."""
+        if self._square_newton is None:
+            self._square_newton = SquareNewton(self.core.nlp, self.core.derivatives["jac_g"], self.lbg,
+                                               self._row_scale_function(), **self._newton_options)
+        return self._square_newton
+
+    def solve(self, parameters: Mapping | None = None, *, guess=None, start=None, bounds: Mapping | None = None,
+              solver: str | None = None) -> Solution:
         """Solve the NLP for the given parameter values.
 
         Parameters
@@ -854,33 +874,32 @@ class CollocationSolver:
             Values of problem parameters (:meth:`OptimalControlProblem.parameter`) and
             model parameters by name; the others keep their defaults.
         guess : Trajectory, Solution, mapping or None
-            Initial guess (see :func:`aerotraj.ocp.guess.initial_guess`). ``None``: the
-            previous solution if ``warm`` and one exists (a warm re-solve), otherwise a
-            simulation of the decision variables' guesses.
+            Initial guess (see :func:`aerotraj.ocp.guess.initial_guess`). ``None``: a
+            simulation of the decision variables' guesses (never an earlier answer).
+        start : Solution, Trajectory or mapping, optional
+            The one way to warm-start: a previous :class:`Solution` of this solver
+            starts Ipopt from its primal-dual point (warm options,
+            :data:`~aerotraj.ocp.nlp.IPOPT_WARM`); a solution of another solver, a
+            trajectory or a mapping is a guess, as ``guess=`` (give one of the two).
         bounds : mapping of decision name to (lower, upper), optional
             New bounds of decision variables for this solve.
-        warm : bool
-            Start from the previous solution's primal-dual point when ``guess`` is None.
         solver : {"ipopt", "newton", "auto"}, optional
             ``"ipopt"``: Ipopt. ``"newton"``: Newton's method on the equations of a square
             problem (:mod:`aerotraj.ocp.newton`), from the same starting point; Ipopt if
             the problem is not square, or if Newton fails or its root lies outside the
-            bounds. ``"auto"``: Newton for a warm re-solve of a square problem, Ipopt
-            otherwise. Default: the solver's ``solver`` option. ``Solution.method`` says
-            which solver produced the answer.
+            bounds. ``"auto"``: Newton for a warm start (``start=`` a solution of this
+            solver) of a square problem, Ipopt otherwise. Default: the solver's
+            ``solver`` option. ``Solution.method`` says which solver produced the answer.
 
         Returns
         -------
         Solution
             Check ``success``; on failure ``message`` gives Ipopt's status and the
-            solution holds the last iterate.
+            solution holds the last iterate. The answer depends on the arguments only.
         """
-        if self._nlp is None:
-            raise ProblemError("this solver transcribes a phase of a multi-phase problem (nlp=False): solve the "
-                               "MultiPhaseProblem instead")
         method = self.default_solver if solver is None else self._check_solver(solver)
         p = self.parameter_vector(parameters)
-        lbx, ubx = self._lbx, self._ubx
+        lbx, ubx = self.lbx, self.ubx
         if bounds:
             lbx, ubx = lbx.copy(), ubx.copy()
             for name, (lo, hi) in dict(bounds).items():
@@ -891,37 +910,25 @@ class CollocationSolver:
                     raise ProblemError(f"bounds of {name!r}: lower {lo} must be below upper {hi}")
                 i = self.variable_names.index(name)
                 lbx[i], ubx[i] = float(lo), float(hi)
-        warm_start = guess is None and warm and self.last is not None
-        x0 = self.last.nlp["x"] if warm_start else initial_guess(self, guess, p)
+        guess, warm = start_point(start, guess, self)
+        x0 = warm[0] if warm is not None else initial_guess(self, guess, p)
         note, newton_stats = "", None
-        if method == "newton" or (method == "auto" and warm_start):
+        if method == "newton" or (method == "auto" and warm is not None):
             if self.square:
                 w, info, failure = self._newton().solve(x0, p, lbx, ubx, self.variable_name)
                 if failure is None:
-                    nlp = {"x": w, "f": info.pop("f"), "g": info.pop("g"), "lam_x": self._zeros_x.copy(),
-                           "lam_g": self._zeros_g.copy()}
-                    self.last = Solution(self, nlp, info, p, info["t_wall_total"])
-                    return self.last
+                    nlp = {"x": w, "f": info.pop("f"), "g": info.pop("g"), "lam_x": np.zeros(self.n_variables),
+                           "lam_g": np.zeros(self.n_constraints)}
+                    return Solution(self, nlp, info, p, info["t_wall_total"])
                 note = f"Newton failed: {failure}; solved by Ipopt from the same start"
                 newton_stats = {k: v for k, v in info.items() if k not in ("f", "g")}
             elif method == "newton":
                 note = f"Newton does not apply: {self.square_reason}; solved by Ipopt"
-        if warm_start:
-            lam_x, lam_g, ipopt = self.last.nlp["lam_x"], self.last.nlp["lam_g"], self._warm()
-        else:
-            lam_x, lam_g, ipopt = self._zeros_x, self._zeros_g, self._solver
-        tic = time.perf_counter()
-        args = dict(x0=x0, p=p, lbx=lbx, ubx=ubx, lbg=self._lbg, ubg=self._ubg, lam_x0=lam_x, lam_g0=lam_g)
-        row_scales = None
-        if self.scaling:
-            scales = self._scales_for(x0, p)
-            nlp = scales.natural_result(ipopt.named(**scales.scaled_arguments(**args)))
-            row_scales = scales.g
-        else:
-            nlp = ipopt.named(**args)
-        elapsed = time.perf_counter() - tic
-        stats = {**ipopt.stats(), "solver": "ipopt"}
+        names, scales = self.scales_for(x0) if self.scaling else ({}, None)
+        result = self.core.solve(x0=x0, p=p, lbx=lbx, ubx=ubx, lbg=self.lbg, ubg=self.ubg, scales=scales,
+                                 multipliers=None if warm is None else warm[1])
+        stats = dict(result.stats)
         if newton_stats is not None:
             stats["newton"] = newton_stats
-        self.last = Solution(self, nlp, stats, p, elapsed, note=note, row_scales=row_scales, options=self.options)
-        return self.last
+        return Solution(self, result.nlp, stats, p, result.elapsed, note=note, row_scales=result.row_scales,
+                        options=self.options, scales=names)
