@@ -9,7 +9,8 @@ with ``τ = a + (b − a) σ``,
 
     dx/dσ = (b − a) h_i f(x, u_i(a + (b − a) σ), p),
 
-one CasADi CVODES integrator whose parameters are the interval's control values,
+one CasADi CVODES integrator (with the settings every simulation uses,
+:func:`aerotraj.simulate.cvodes_options`) whose parameters are the interval's control values,
 ``h_i``, ``a``, ``b`` and the model parameters (:func:`interval_flow`). Every call is a
 fresh CVODES run: it starts at the mesh point with the interval's own control and ends
 exactly at the next one, whatever the control does there. The local defects of all
@@ -32,6 +33,7 @@ import casadi as ca
 import numpy as np
 
 from ..model import Model
+from ..simulate import cvodes_options
 from .collocation import ControlScheme
 
 __all__ = ["interval_flow", "interval_parameters", "local_defects", "open_loop"]
@@ -91,8 +93,7 @@ def interval_flow(model: Model, control: ControlScheme, *, rtol: float, atol: fl
     rhs = ca.substitute(model.rhs, model.u, u) if nu else model.rhs
     q = ca.vertcat(ca.vec(values), h, a, b, model.p)
     dae = {"x": model.x, "p": q, "t": sigma, "ode": (b - a) * h * rhs}
-    opts = {"reltol": float(rtol), "abstol": float(atol), "max_num_steps": 100_000}
-    F = ca.integrator("interval_cvodes", "cvodes", dae, 0.0, 1.0, opts)
+    F = ca.integrator("interval_cvodes", "cvodes", dae, 0.0, 1.0, cvodes_options(rtol, atol))
     x0, qm = ca.MX.sym("x0", model.nx), ca.MX.sym("q", q.numel())
     flow = ca.Function("interval_flow", [x0, qm], [F(x0=x0, p=qm)["xf"]], ["x0", "q"], ["xf"])
     _FLOWS[key] = (model, flow)

@@ -30,6 +30,7 @@ from typing import Mapping
 import casadi as ca
 import numpy as np
 
+from ..simulate import cvodes_options
 from .errors import ProblemError
 from .problem import OptimalControlProblem
 
@@ -125,8 +126,7 @@ class ShootingSolver:
         dS = length * (ca.mtimes(ca.jacobian(f, m.x), S) + ca.mtimes(ca.jacobian(f, m.p), p_P)) + ca.mtimes(f, L_P)
         dae = {"x": ca.vertcat(m.x, ca.vec(S)), "p": ca.vertcat(m.p, length, ca.vec(p_P), ca.vec(L_P)),
                "ode": ca.vertcat(length * f, ca.vec(dS))}
-        opts = {"abstol": atol, "reltol": rtol, "linear_multistep_method": method, "max_num_steps": 100000}
-        F = ca.integrator("shoot", "cvodes", dae, 0.0, 1.0, opts)
+        F = ca.integrator("shoot", "cvodes", dae, 0.0, 1.0, cvodes_options(atol=atol, rtol=rtol, method=method))
         # residual of the final conditions and its Jacobian d r/dθ = r_x S(1) + r_s ∂s_f/∂θ + ∂r/∂θ
         r = ca.vertcat(*[c.expr - c.offset - c.lower for c in finals])
         final = ca.Function("final", [m.x, m.s, P, D], [r, ca.jacobian(r, m.x), ca.jacobian(r, m.s),
