@@ -1,7 +1,7 @@
 """Ipopt's HSL-free linear solvers on collocation NLPs: MUMPS (the default) against SPRAL.
 
 Both ship with CasADi's wheel. Each problem is built once per linear solver and solved
-cold ``--repeat`` times (median solve time from Ipopt's own ``t_wall_total``), with the
+cold ``--repeat`` times (median wall time of the Ipopt call), with the
 same tolerance; the objective of each is printed against the closed form so that a faster
 solver that stops elsewhere is seen. Problems: the rest-to-rest double integrator
 (x'' = u, min ∫u², J* = 12) at 500 and 5000 intervals, and the brachistochrone (least time
@@ -72,7 +72,7 @@ def main(argv=None) -> int:
             solver = ocp.build(ipopt={"linear_solver": linear})
             runs = [solver.solve(guess=guess) for _ in range(args.repeat)]
             ok = all(r.success for r in runs)
-            times[linear] = statistics.median(r.stats["t_wall_total"] for r in runs)
+            times[linear] = statistics.median(r.solve_time for r in runs)
             print(f"{title:30s} {linear:6s}: solve {1e3 * times[linear]:8.1f} ms, {runs[0].iterations:3d} iterations, "
                   f"success {ok}, figure {figure(runs[0]):.9g} (closed form {exact:g})")
         print(f"{title:30s} SPRAL / MUMPS solve time: {times['spral'] / times['mumps']:.2f}")

@@ -135,3 +135,13 @@ def test_an_inequality_final_condition_met_inside_its_bounds_has_no_miss():
     sol = ocp.build().solve()
     assert sol.success and sol.final["x"] == pytest.approx(1.0, abs=1e-7)
     assert sol.verify().final_residuals["x"] == 0.0
+
+
+def test_a_large_target_sizes_the_speed_and_the_acceleration_through_the_dynamics():
+    """x(1) = 1e8 m from rest: J* = 12 X² = 1.2e17 (closed form). The guess (a simulation with
+    u = 0) gives v and u nothing to be sized by; the dynamics do (scaling.propagated_scales)."""
+    sol = rest_to_rest(1e8).build().solve()
+    assert sol.success, sol.message
+    assert sol.final["x"] == pytest.approx(1e8, rel=1e-9)
+    assert sol.objective == pytest.approx(1.2e17, rel=1e-8)
+    assert sol.scales["v"] == pytest.approx(1e8) and sol.scales["u"] == pytest.approx(1e8)

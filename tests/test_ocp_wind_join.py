@@ -9,7 +9,6 @@ scipy.optimize.fsolve (no rotation written by hand); the multi-phase problem sta
 jump as a callable of the end point.
 """
 
-import math
 
 import casadi as ca
 import numpy as np

@@ -9,8 +9,8 @@ CVODES. A flight in stages (boost then coast, a dropped mass, a time phase then 
 phase) is a :class:`MultiPhaseProblem`, solved as one NLP by the same core: a
 :class:`PhaseTranscription` per phase, one :class:`NLPCore` for the NLP. Ipopt sees every NLP
 automatically scaled (:mod:`aerotraj.ocp.scaling`). :class:`ShootingSolver` is an independent
-CVODES + Newton reference for square problems. The package is generic: it knows no application (the launch problems of the
-arrow live in :mod:`aerotraj.launch`).
+CVODES + Newton reference for square problems. The package is generic: it knows no
+application (the launch problems of the arrow live in :mod:`aerotraj.launch`).
 """
 
 from .collocation import CollocationScheme, ControlScheme
@@ -26,4 +26,5 @@ from .transcription import SOLVERS, CollocationSolver, PhaseTranscription
 
 __all__ = ["OptimalControlProblem", "ProblemError", "NotSolvedError", "CollocationScheme", "ControlScheme",
            "CollocationSolver", "PhaseTranscription", "NLPCore", "Solution", "Verification", "MeshPass",
-           "MeshRefinement", "ShootingSolver", "ShootingResult", "SOLVERS", "MultiPhaseProblem", "MultiPhaseSolver", "MultiPhaseSolution"]
+           "MeshRefinement", "ShootingSolver", "ShootingResult", "SOLVERS", "MultiPhaseProblem",
+           "MultiPhaseSolver", "MultiPhaseSolution"]

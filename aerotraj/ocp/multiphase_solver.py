@@ -177,7 +177,7 @@ class MultiPhaseSolver:
 
     def _decision_symbols(self) -> ca.SX:
         syms = [self.problem.variables[n].symbol for n in self.problem.variables]
-        for pname, ps in self.phases.items():
+        for ps in self.phases.values():
             syms += [ps.problem.variables[n].symbol for n in ps.variable_names if n not in self.problem.variables]
         return ca.vertcat(*syms) if syms else ca.SX(0, 1)
 
@@ -363,7 +363,7 @@ class MultiPhaseSolver:
         f = ca.Function("shared_value", [ca.vertcat(*syms)] if syms else [ca.SX(0, 1)], [expr])
         return float(f(values))
 
-    def scales_for(self, w0) -> tuple[dict, Scales]:
+    def scales_for(self, w0, p) -> tuple[dict, Scales]:
         """The scales of a solve from the statement and its own starting point ``w0``.
 
         Returns ``{phase: {name: scale}}`` and the :class:`~aerotraj.ocp.scaling.Scales`
@@ -374,15 +374,17 @@ class MultiPhaseSolver:
         ----------
         w0 : ndarray
             The starting point of the solve.
+        p : ndarray
+            Its parameter vector.
         """
         S, R = np.ones(self.n_variables), np.ones(self.n_constraints)
         names = {}
         for pname, ps in self.phases.items():
-            names[pname] = ps.name_scales(w0[self.variable_map[pname]])
+            names[pname] = ps.name_scales(w0[self.variable_map[pname]], p[self.parameter_map[pname]])
             S[self.variable_map[pname]] = ps.variable_scales(names[pname])
             R[self.row_map[pname]] = ps.row_scales(names[pname])
         link_scales = []
-        for lo, hi, scale, link, link_names in self._link_rows:
+        for _, _, scale, link, link_names in self._link_rows:
             link_scales += [s if s is not None else names[link.after].get(n) or names[link.before].get(n) or 1.0
                             for s, n in zip(scale, link_names)]
         if link_scales:
@@ -427,7 +429,7 @@ class MultiPhaseSolver:
         p = self.parameter_vector(parameters)
         guess, warm = start_point(start, guess, self)
         x0 = warm[0] if warm is not None else self._guess(guess, p)
-        names, scales = self.scales_for(x0) if self.scaling else ({}, None)
+        names, scales = self.scales_for(x0, p) if self.scaling else ({}, None)
         result = self.core.solve(x0=x0, p=p, lbx=self.lbx, ubx=self.ubx, lbg=self.lbg, ubg=self.ubg,
                                  scales=scales, multipliers=None if warm is None else warm[1])
         return MultiPhaseSolution(self, result.nlp, result.stats, p, result.elapsed, scales=names,

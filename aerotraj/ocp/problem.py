@@ -203,7 +203,8 @@ class OptimalControlProblem:
         controls unique. It can cost iterations where a path constraint is active: the
         Navion maximum-range glide of ``tests/test_ocp_limits.py`` (α riding its limit,
         10 intervals) takes 219 Ipopt iterations with ``k = 2`` against 78 with
-        ``k = 0`` — and glides 6.6 % farther, the error of the piecewise constants. The same polynomials enter the collocation equations and the
+        ``k = 0`` — and glides 6.6 % farther, the error of the piecewise constants. The same
+        polynomials enter the collocation equations and the
         quadrature of the integral cost (both evaluated at the collocation points),
         the path constraints on expressions, the solution's trajectory and its
         re-simulation by :meth:`Solution.verify`. With ``k = degree`` a polynomial has
@@ -311,7 +312,8 @@ class OptimalControlProblem:
             mesh = np.asarray(mesh, dtype=float).reshape(-1)
         except (TypeError, ValueError):
             raise ProblemError(f"mesh must be an array of numbers, got {mesh!r}") from None
-        if mesh.size < 2 or not np.all(np.isfinite(mesh)) or mesh[0] != 0.0 or mesh[-1] != 1.0 or np.any(np.diff(mesh) <= 0):
+        if (mesh.size < 2 or not np.all(np.isfinite(mesh)) or mesh[0] != 0.0 or mesh[-1] != 1.0
+                or np.any(np.diff(mesh) <= 0)):
             raise ProblemError("mesh must be increasing fractions of the span from 0.0 to 1.0 "
                                f"(at least two values), got {mesh.tolist()}")
         return mesh

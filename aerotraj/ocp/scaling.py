@@ -64,7 +64,7 @@ import numpy as np
 
 from .errors import ProblemError
 
-__all__ = ["Scales", "scaled_nlp", "name_scale", "scaling_mode", "check_scale", "SCALE_RANGE", "NEGLIGIBLE",
+__all__ = ["Scales", "scaled_nlp", "name_scale", "scaling_mode", "check_scale", "sized", "propagated_scales", "SCALE_RANGE", "NEGLIGIBLE",
            "PLACEHOLDER"]
 
 #: The user scales accepted: a scale's square (in the scaled Hessian) stays far inside double range.
@@ -115,6 +115,75 @@ def check_scale(name: str, value) -> float:
                            f"give a typical magnitude of the quantity in its unit (or change the unit), so that "
                            f"the scaled quantity, its bounds and their products stay representable")
     return number
+
+
+def sized(user, conditions, magnitudes, bounds) -> bool:
+    """Whether :func:`name_scale` has anything to size a name by (else it falls back to 1).
+
+    Parameters
+    ----------
+    user, conditions, magnitudes, bounds
+        As for :func:`name_scale`.
+    """
+    values = [abs(float(v)) for v in (*conditions, *magnitudes) if math.isfinite(float(v))]
+    return (user is not None or max(values, default=0.0) > NEGLIGIBLE
+            or any(math.isfinite(float(v)) and v != 0 for v in bounds))
+
+
+def propagated_scales(state_scales, names, jacobian, span: float, unsized, sources) -> dict:
+    """Scales of states and controls nothing sizes, from the rates of the states that are sized.
+
+    A collocation row of state ``i`` is ``h f_i − C x_i``, scaled by the state's scale
+    ``S_i``; a variable ``j`` enters it through ``h ∂f_i/∂w_j``. The scale that makes that
+    entry of order one over the span ``T`` is ``S_j = S_i / (T |∂f_i/∂w_j|)``: a target
+    of 1e8 m for a double integrator from rest sizes the speed and the acceleration at
+    1e8 too (with their guesses at zero, they would otherwise take 1 and Ipopt would report
+    the target infeasible). Each unsized name takes the largest such scale over the sized
+    states whose rates it enters, repeated until no more names are sized (a chain
+    x ← v ← u); names that enter no sized rate keep their fallback. The fallback 1 stays
+    the floor: the dynamics raise a scale for a large target, never lower it below what an
+    unsized name had (measured: lowering them made the Navion glide with its α limit lifted
+    end in Ipopt's restoration failure).
+
+    Parameters
+    ----------
+    state_scales : sequence of float
+        Current scales of the states, in model order.
+    names : sequence of str
+        The states then the controls (the columns of ``jacobian``).
+    jacobian : ndarray, shape (nx, nx + nu)
+        ``|∂f/∂(x, u)|`` at the starting point.
+    span : float
+        Length of the span of the independent variable.
+    unsized : iterable of str
+        Names nothing in the statement or the starting point sizes.
+    sources : iterable of int
+        The states whose boundary conditions the starting point misses by more than its
+        own values (a target it does not reach): only they size others (a state that is
+        zero along a symmetric flight stays unsized, rightly).
+    """
+    nx = len(state_scales)
+    scales = list(state_scales)
+    todo = [n for n in names if n in set(unsized)]
+    known = [i for i in sources if names[i] not in todo]
+    out = {}
+    while todo and span > 0:
+        found = {}
+        for name in todo:
+            j = names.index(name)
+            candidates = [scales[i] / (span * jacobian[i, j]) for i in known if jacobian[i, j] > 0]
+            if candidates:
+                found[name] = max(candidates)
+        if not found:
+            break
+        for name, value in found.items():
+            out[name] = float(min(max(value, 1.0), SCALE_RANGE[1]))
+            todo.remove(name)
+            j = names.index(name)
+            if j < nx:
+                scales[j] = out[name]
+                known.append(j)
+    return out
 
 
 def name_scale(user, conditions, magnitudes, bounds) -> float:

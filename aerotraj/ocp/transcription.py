@@ -40,7 +40,7 @@ from .guess import initial_guess
 from .newton import SquareNewton, square_reason
 from .nlp import IPOPT_DEFAULTS, IPOPT_WARM, NLPCore
 from .errors import ProblemError
-from .scaling import Scales, name_scale, scaling_mode
+from .scaling import NEGLIGIBLE, Scales, name_scale, propagated_scales, scaling_mode, sized
 from .solution import Solution
 from .verdict import largest_violation, unmet_conditions
 
@@ -351,7 +351,7 @@ class PhaseTranscription:
         return ca.Function("row_scale", [w], [scales[self.row_groups().tolist()]], ["w"], ["s"])
 
     # -- scaling ---------------------------------------------------------------------------
-    def name_scales(self, x0=None) -> dict:
+    def name_scales(self, x0=None, parameters=None) -> dict:
         """The scale of every state, control and decision variable by name (:mod:`aerotraj.ocp.scaling`).
 
         Parameters
@@ -360,11 +360,16 @@ class PhaseTranscription:
             A starting point whose magnitudes size the names; without it, names the
             statement does not size (no user scale, no numeric boundary condition) are
             ``None``.
+        parameters : ndarray, optional
+            The parameter vector of the solve: with ``x0``, states and controls that
+            nothing sizes take the scale the dynamics give them
+            (:func:`~aerotraj.ocp.scaling.propagated_scales`).
         """
         prob = self.problem
         m = prob.model
         n_dec, nx, ncol, nu, ncu = self.shape
         user = prob.scales
+        unsized = []
         conds = {}
         for c in prob.initial_conditions + prob.final_conditions:
             kind = self._plain(c.expr)
@@ -389,8 +394,43 @@ class PhaseTranscription:
                 else:
                     mags = np.abs({"state": lambda: Z[i], "control": lambda: U[i],
                                    "decision": lambda: decisions[i:i + 1]}[kind]()).tolist()
-                out[name] = name_scale(user.get(name), values, mags, [lbx[at].min(), ubx[at].max()])
+                bounds = [lbx[at].min(), ubx[at].max()]
+                out[name] = name_scale(user.get(name), values, mags, bounds)
+                if not sized(user.get(name), values, mags, bounds):
+                    unsized.append(name)
+        if x0 is not None and parameters is not None and unsized:
+            # the states whose conditions the starting point misses by more than its own values:
+            # the dynamics must carry them there, through the unsized names in their rates
+            missed = set()
+            for col, side in ((0, prob.initial_conditions), (-1, prob.final_conditions)):
+                for c in side:
+                    kind = self._plain(c.expr)
+                    if kind is None or kind[0] != "state" or not c.offset.is_zero():
+                        continue
+                    i = kind[1]
+                    if any(math.isfinite(v) and abs(v - Z[i, col]) > max(NEGLIGIBLE, np.max(np.abs(Z[i])))
+                           for v in (c.lower, c.upper)):
+                        missed.add(i)
+            missed = sorted(missed)
+            if missed:
+                out.update(self._propagated(out, unsized, missed, decisions, Z, U, parameters))
         return out
+
+    def _propagated(self, scales: dict, unsized: list, sources: list, decisions, Z, U, parameters) -> dict:
+        """Scales of the unsized states and controls from the rates of the ``sources`` states (at ``x0``)."""
+        m = self.problem.model
+        if self.__dict__.get("_rate_jacobian") is None:
+            self._rate_jacobian = ca.Function("rate_jacobian", [m.x, m.u, m.p],
+                                              [ca.densify(ca.jacobian(m.rhs, ca.vertcat(m.x, m.u)))])
+        theta = np.concatenate([decisions, parameters])
+        s0, sf = self.span_values(decisions, parameters)
+        p = self.model_p(theta)
+        cols = sorted({0, Z.shape[1] // 2, Z.shape[1] - 1})
+        ucols = self.controls_at_columns(U)[:, cols] if m.nu else np.zeros((0, len(cols)))
+        J = np.max([np.abs(np.asarray(self._rate_jacobian(Z[:, c], ucols[:, j], p))) for j, c in enumerate(cols)],
+                   axis=0)
+        names = (*m.state_names, *m.control_names)
+        return propagated_scales([scales[n] for n in m.state_names], names, J, abs(sf - s0), unsized, sources)
 
     @property
     def scales(self) -> dict:
@@ -433,7 +473,7 @@ class PhaseTranscription:
                          np.repeat(np.array([[names[n]] for n in m.state_names]).reshape(-1, 1), ncol, axis=1),
                          np.repeat(np.array([[names[n]] for n in m.control_names]).reshape(-1, 1), ncu, axis=1))
 
-    def scales_for(self, x0) -> tuple[dict, Scales]:
+    def scales_for(self, x0, parameters=None) -> tuple[dict, Scales]:
         """The scales of a solve from the statement and its own starting point ``x0``.
 
         Returns the scale of every name and the :class:`~aerotraj.ocp.scaling.Scales` of
@@ -443,8 +483,10 @@ class PhaseTranscription:
         ----------
         x0 : ndarray
             The starting point of the solve.
+        parameters : ndarray, optional
+            Its parameter vector (sizes what only the dynamics size, :meth:`name_scales`).
         """
-        names = self.name_scales(x0)
+        names = self.name_scales(x0, parameters)
         return names, Scales(self.variable_scales(names), self.row_scales(names), self.problem.objective_scale)
 
     def interval_flow(self, rtol: float, atol: float):
@@ -924,7 +966,7 @@ class CollocationSolver(PhaseTranscription):
                 newton_stats = {k: v for k, v in info.items() if k not in ("f", "g")}
             elif method == "newton":
                 note = f"Newton does not apply: {self.square_reason}; solved by Ipopt"
-        names, scales = self.scales_for(x0) if self.scaling else ({}, None)
+        names, scales = self.scales_for(x0, p) if self.scaling else ({}, None)
         result = self.core.solve(x0=x0, p=p, lbx=lbx, ubx=ubx, lbg=self.lbg, ubg=self.ubg, scales=scales,
                                  multipliers=None if warm is None else warm[1])
         stats = dict(result.stats)
