@@ -64,8 +64,8 @@ import numpy as np
 
 from .errors import ProblemError
 
-__all__ = ["Scales", "scaled_nlp", "name_scale", "scaling_mode", "check_scale", "sized", "propagated_scales", "SCALE_RANGE", "NEGLIGIBLE",
-           "PLACEHOLDER"]
+__all__ = ["Scales", "scaled_nlp", "name_scale", "scaling_mode", "check_scale", "sized", "propagated_scales",
+           "SCALE_RANGE", "NEGLIGIBLE", "PLACEHOLDER"]
 
 #: The user scales accepted: a scale's square (in the scaled Hessian) stays far inside double range.
 SCALE_RANGE = (1e-30, 1e30)
