@@ -24,20 +24,12 @@ TARGET_MB, TARGET_N = 500.0, 20000
 
 CHILD = r"""
 import json, resource, sys, time
-from aerotraj.model import Var, make_model
-from aerotraj.ocp import OptimalControlProblem
+sys.path.insert(0, sys.argv[2])
+from ocp_linear_solvers import double_integrator
 
 N = int(sys.argv[1])
-model = make_model("double integrator", states=[Var("x", "m"), Var("v", "m/s")], controls=[Var("u", "m/s^2")],
-                   parameters=[], independent=Var("t", "s"),
-                   build=lambda s: ({"x": s["v"], "v": s["u"]}, [], []))
 tic = time.perf_counter()
-ocp = OptimalControlProblem(model, intervals=N)
-ocp.span(0.0, 1.0)
-ocp.initial_state({"x": 0.0, "v": 0.0})
-ocp.final("x", equals=1.0)
-ocp.final("v", equals=0.0)
-ocp.minimize(integral=ocp["u"] ** 2)
+ocp = double_integrator(N)[0]
 solver = ocp.build()
 built = time.perf_counter()
 sol = solver.solve()
@@ -52,7 +44,8 @@ def measure(n: int) -> dict:
     """Build and solve at ``n`` intervals in a fresh process; its peak RSS and times."""
     env = {**os.environ, "PYTHONPATH": os.pathsep.join([os.path.dirname(os.path.dirname(os.path.abspath(__file__))),
                                                         os.environ.get("PYTHONPATH", "")])}
-    out = subprocess.run([sys.executable, "-c", CHILD, str(n)], capture_output=True, text=True, env=env, check=False)
+    out = subprocess.run([sys.executable, "-c", CHILD, str(n), os.path.dirname(os.path.abspath(__file__))],
+                         capture_output=True, text=True, env=env, check=False)
     if out.returncode != 0:
         return {"N": n, "failed": out.stderr.strip().splitlines()[-1:] or ["(no message)"]}
     return json.loads(out.stdout.strip().splitlines()[-1])
