@@ -108,3 +108,22 @@ def test_the_same_bits_in_a_fresh_process():
     base = solver.solve({"target": 1.0})
     assert bits(base) == cold
     assert bits(solver.solve({"target": 1.1}, start=base)) == warm
+
+
+def test_a_multiphase_warm_start_is_explicit_too():
+    def problem():
+        mp = MultiPhaseProblem()
+        state(mp.phase("swing", pendulum(), intervals=8))
+        return mp.build()
+
+    solver = problem()
+    base = solver.solve({"target": 1.0})
+    warm = solver.solve({"target": 1.1}, start=base)
+    cold = solver.solve({"target": 1.1})
+    assert warm.success and cold.success
+    assert warm.iterations < cold.iterations
+    assert warm.objective == pytest.approx(cold.objective, rel=1e-8)
+    fresh = problem()
+    assert bits(warm) == bits(fresh.solve({"target": 1.1}, start=fresh.solve({"target": 1.0})))
+    other = problem().solve({"target": 1.1}, start=base)        # another solver's answer: a guess per phase
+    assert other.success and other.objective == pytest.approx(cold.objective, rel=1e-8)

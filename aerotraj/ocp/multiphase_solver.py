@@ -419,7 +419,8 @@ class MultiPhaseSolver:
             conditions. ``None``: all simulated (never an earlier answer).
         start : MultiPhaseSolution or mapping, optional
             The one way to warm-start: a previous solution of this solver starts Ipopt
-            from its primal-dual point; a mapping is a guess, as ``guess=``.
+            from its primal-dual point; a mapping, or a solution of another solver
+            (each phase's solution then guesses that phase), is a guess, as ``guess=``.
 
         Returns
         -------
@@ -428,6 +429,8 @@ class MultiPhaseSolver:
         """
         p = self.parameter_vector(parameters)
         guess, warm = start_point(start, guess, self)
+        if isinstance(guess, MultiPhaseSolution):            # another solver's answer: each phase's a guess
+            guess = {**guess.phases, **{n: v for n, v in guess.variables.items() if n in self.problem.variables}}
         x0 = warm[0] if warm is not None else self._guess(guess, p)
         names, scales = self.scales_for(x0, p) if self.scaling else ({}, None)
         result = self.core.solve(x0=x0, p=p, lbx=self.lbx, ubx=self.ubx, lbg=self.lbg, ubg=self.ubg,
