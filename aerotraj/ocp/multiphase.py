@@ -59,7 +59,8 @@ class Link:
     before, after : str
         Phase names.
     jump : dict
-        ``start = end + jump`` per name (numbers or SX of shared variables and parameters).
+        ``start = end + jump`` per name: numbers, SX of shared variables and parameters,
+        or callables ``jump(end) -> SX`` of the end point.
     expr : callable or None
         ``expr(end, start) -> SX``: a general link ``lower <= expr <= upper`` instead of the
         continuity of the shared names.
@@ -73,6 +74,18 @@ class Link:
     expr: Callable | None
     lower: float
     upper: float
+
+
+def _link_bound(value, side: str, before: str, after: str) -> float:
+    """A general link's bound as a float: a number, not NaN (an infinite one is checked by the caller)."""
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise ProblemError(f"general link {before!r} → {after!r}: {side} must be a number, got {value!r}") from None
+    if math.isnan(number):
+        raise ProblemError(f"general link {before!r} → {after!r}: {side} is NaN; give a number (equals= for an "
+                           f"equality, lower=/upper= for a one-sided bound)")
+    return number
 
 
 class MultiPhaseProblem:
@@ -222,9 +235,14 @@ class MultiPhaseProblem:
         ----------
         before, after : OptimalControlProblem or str
             Consecutive phases (or their names).
-        jump : mapping of name to float or SX, optional
+        jump : mapping of name to float, SX or callable, optional
             ``start = end + jump`` for these names (a dropped mass: ``{"m": -dm}``); the
-            others are continuous. Values may use shared variables and parameters.
+            others are continuous. Values may use shared variables and parameters, or be
+            callables ``jump(end) -> SX`` of the end point (the dict ``expr`` receives):
+            the jump of an air-relative velocity where the wind changes, ``{"u": lambda
+            end: -dW * ca.cos(end["theta"])}``. Continuity carries each state's value
+            across: where the phases' models differ in what a state means (air-relative
+            velocities under different winds) state the jump.
         expr : callable, optional
             ``expr(end, start) -> SX`` of the two points (dicts of the phases' states,
             controls and independent variable by name, and shared symbols): a general
@@ -250,8 +268,15 @@ class MultiPhaseProblem:
             lower = upper = equals
         if lower is None and upper is None:
             raise ProblemError("a general link needs equals=, lower= or upper=")
-        lo = -math.inf if lower is None else float(lower)
-        hi = math.inf if upper is None else float(upper)
+        lo = -math.inf if lower is None else _link_bound(lower, "lower", a, b)
+        hi = math.inf if upper is None else _link_bound(upper, "upper", a, b)
+        if equals is not None and math.isinf(lo):
+            raise ProblemError(f"general link {a!r} → {b!r}: equals={lo} is no value to reach; give a finite "
+                               f"number, or lower=/upper= for a one-sided bound")
+        if lo == math.inf or hi == -math.inf:
+            side = "lower" if lo == math.inf else "upper"
+            raise ProblemError(f"general link {a!r} → {b!r}: {side}={lo if side == 'lower' else hi} admits no "
+                               f"value; leave {side} out for no bound")
         if lo > hi:
             raise ProblemError(f"general link {a!r} → {b!r}: lower {lo} exceeds upper {hi}")
         self.links.append(Link(a, b, {}, expr, lo, hi))

@@ -41,8 +41,9 @@ shuttle reentry (``tests/test_ocp_scaling.py``): sizing the angles by their valu
 (−5° for the flight path angle) instead of their bounds took 87–250 Ipopt iterations
 and found a local optimum where the bound rule takes 81; a placeholder bound (a free
 range below 1e6 ft, values 1.4e3 ft) sizing the range loosened the vacuum maximum range
-from 3e-10° to 2e-7°. The first solve fixes the scales; warm re-solves keep them, so a
-sequence of re-solves sees one NLP.
+from 3e-10° to 2e-7°. Each solve sizes its names from the statement and its own
+starting point (for ``solve(start=previous)``, the previous answer), so the scales, like
+the answer, depend on the solve's arguments only.
 
 The wrapped NLP (:func:`scaled_nlp`) calls the block-assembled derivative functions of
 :mod:`aerotraj.ocp.blocks` at ``S w̃`` and rescales their results: ``∇f̃ = S ∇f / F``,
@@ -63,8 +64,11 @@ import numpy as np
 
 from .errors import ProblemError
 
-__all__ = ["Scales", "scaled_nlp", "name_scale", "scaling_mode", "check_scale", "NEGLIGIBLE", "PLACEHOLDER"]
+__all__ = ["Scales", "scaled_nlp", "name_scale", "scaling_mode", "check_scale", "sized", "propagated_scales",
+           "SCALE_RANGE", "NEGLIGIBLE", "PLACEHOLDER"]
 
+#: The user scales accepted: a scale's square (in the scaled Hessian) stays far inside double range.
+SCALE_RANGE = (1e-30, 1e30)
 #: Values below this magnitude size nothing (a guess's 1e-30 rounding residue of a zero).
 NEGLIGIBLE = 1e-8
 #: Two bounds more than this many times the values are a placeholder ("R below 1e6 ft"),
@@ -106,7 +110,80 @@ def check_scale(name: str, value) -> float:
     if not (math.isfinite(number) and number > 0):
         raise ProblemError(f"scale of {name!r} must be a positive finite number (a typical magnitude), "
                            f"got {value!r}")
+    if not SCALE_RANGE[0] <= number <= SCALE_RANGE[1]:
+        raise ProblemError(f"scale of {name!r} is {number:g}, outside {SCALE_RANGE[0]:g} … {SCALE_RANGE[1]:g}: "
+                           f"give a typical magnitude of the quantity in its unit (or change the unit), so that "
+                           f"the scaled quantity, its bounds and their products stay representable")
     return number
+
+
+def sized(user, conditions, magnitudes, bounds) -> bool:
+    """Whether :func:`name_scale` has anything to size a name by (else it falls back to 1).
+
+    Parameters
+    ----------
+    user, conditions, magnitudes, bounds
+        As for :func:`name_scale`.
+    """
+    values = [abs(float(v)) for v in (*conditions, *magnitudes) if math.isfinite(float(v))]
+    return (user is not None or max(values, default=0.0) > NEGLIGIBLE
+            or any(math.isfinite(float(v)) and v != 0 for v in bounds))
+
+
+def propagated_scales(state_scales, names, jacobian, span: float, unsized, sources) -> dict:
+    """Scales of states and controls nothing sizes, from the rates of the states that are sized.
+
+    A collocation row of state ``i`` is ``h f_i − C x_i``, scaled by the state's scale
+    ``S_i``; a variable ``j`` enters it through ``h ∂f_i/∂w_j``. The scale that makes that
+    entry of order one over the span ``T`` is ``S_j = S_i / (T |∂f_i/∂w_j|)``: a target
+    of 1e8 m for a double integrator from rest sizes the speed and the acceleration at
+    1e8 too (with their guesses at zero, they would otherwise take 1 and Ipopt would report
+    the target infeasible). Each unsized name takes the largest such scale over the sized
+    states whose rates it enters, repeated until no more names are sized (a chain
+    x ← v ← u); names that enter no sized rate keep their fallback. The fallback 1 stays
+    the floor: the dynamics raise a scale for a large target, never lower it below what an
+    unsized name had (measured: lowering them made the Navion glide with its α limit lifted
+    end in Ipopt's restoration failure).
+
+    Parameters
+    ----------
+    state_scales : sequence of float
+        Current scales of the states, in model order.
+    names : sequence of str
+        The states then the controls (the columns of ``jacobian``).
+    jacobian : ndarray, shape (nx, nx + nu)
+        ``|∂f/∂(x, u)|`` at the starting point.
+    span : float
+        Length of the span of the independent variable.
+    unsized : iterable of str
+        Names nothing in the statement or the starting point sizes.
+    sources : iterable of int
+        The states whose boundary conditions the starting point misses by more than its
+        own values (a target it does not reach): only they size others (a state that is
+        zero along a symmetric flight stays unsized, rightly).
+    """
+    nx = len(state_scales)
+    scales = list(state_scales)
+    todo = [n for n in names if n in set(unsized)]
+    known = [i for i in sources if names[i] not in todo]
+    out = {}
+    while todo and span > 0:
+        found = {}
+        for name in todo:
+            j = names.index(name)
+            candidates = [scales[i] / (span * jacobian[i, j]) for i in known if jacobian[i, j] > 0]
+            if candidates:
+                found[name] = max(candidates)
+        if not found:
+            break
+        for name, value in found.items():
+            out[name] = float(min(max(value, 1.0), SCALE_RANGE[1]))
+            todo.remove(name)
+            j = names.index(name)
+            if j < nx:
+                scales[j] = out[name]
+                known.append(j)
+    return out
 
 
 def name_scale(user, conditions, magnitudes, bounds) -> float:

@@ -13,7 +13,10 @@ at once with ``Function.map``: no Python loop over intervals. Its derivatives ar
 once on the single interval and mapped too (:mod:`aerotraj.ocp.blocks`). The NLP is
 built once, with the problem parameters (model parameters and
 :meth:`OptimalControlProblem.parameter`) as NLP parameters, so a re-solve for new data never
-rebuilds; a second Ipopt instance on the same functions does the warm-started re-solves.
+rebuilds. :class:`PhaseTranscription` is one phase's part (layout, blocks, scales);
+:class:`CollocationSolver` assembles it into one NLP solved by
+:class:`~aerotraj.ocp.nlp.NLPCore`, as a multi-phase problem assembles several. A solver
+keeps no answer: ``solve(..., start=previous)`` is the one warm start.
 
 A square problem (as many equality constraints as variables, no objective — a target
 problem such as the bow elevation) can also be solved by Newton's method on the same
@@ -25,7 +28,6 @@ produced it.
 from __future__ import annotations
 
 import math
-import time
 from typing import Mapping
 
 import casadi as ca
@@ -36,41 +38,19 @@ from ._resimulation import interval_flow
 from .blocks import Block, assemble_nlp
 from .guess import initial_guess
 from .newton import SquareNewton, square_reason
+from .nlp import IPOPT_DEFAULTS, IPOPT_WARM, NLPCore
 from .errors import ProblemError
-from .scaling import Scales, name_scale, scaled_nlp, scaling_mode
+from .scaling import NEGLIGIBLE, Scales, name_scale, propagated_scales, scaling_mode, sized
 from .solution import Solution
+from .verdict import largest_violation, unmet_conditions
 
-__all__ = ["CollocationSolver", "IPOPT_DEFAULTS", "IPOPT_WARM", "SOLVERS", "parameter_values"]
+__all__ = ["PhaseTranscription", "CollocationSolver", "IPOPT_DEFAULTS", "IPOPT_WARM", "SOLVERS", "parameter_values",
+           "start_point"]
 
 #: Values of ``solver=``: ``"ipopt"`` always; ``"newton"`` on a square problem (Ipopt if
 #: it is not square or Newton fails); ``"auto"``: Newton for the warm re-solves of a square
 #: problem, Ipopt for everything else.
 SOLVERS = ("ipopt", "newton", "auto")
-
-#: Ipopt options of every solve unless overridden (quiet; exact Hessian; MUMPS is the
-#: only linear solver here, and its scaling passes cost more than they give on these
-#: small, well-scaled KKT systems).
-IPOPT_DEFAULTS = {
-    "print_level": 0,
-    "sb": "yes",
-    "hessian_approximation": "exact",
-    "mumps_permuting_scaling": 0,
-    "mumps_scaling": 0,
-    "max_iter": 200,
-}
-
-#: Extra Ipopt options of a warm re-solve: start from the previous primal-dual point,
-#: barely pushed off its bounds, with a small barrier parameter.
-IPOPT_WARM = {
-    "warm_start_init_point": "yes",
-    "warm_start_bound_push": 1e-9,
-    "warm_start_bound_frac": 1e-9,
-    "warm_start_slack_bound_push": 1e-9,
-    "warm_start_slack_bound_frac": 1e-9,
-    "warm_start_mult_bound_push": 1e-11,
-    "mu_init": 1e-9,
-}
-
 
 def parameter_values(parameters: Mapping | None, declared: Mapping, decisions=()) -> np.ndarray:
     """The NLP parameter vector: values by name, declared defaults for the rest.
@@ -104,60 +84,44 @@ def parameter_values(parameters: Mapping | None, declared: Mapping, decisions=()
     return np.array(values)
 
 
-class CollocationSolver:
-    """The transcribed NLP of a problem, with an Ipopt solver created once.
+class PhaseTranscription:
+    """The direct-collocation transcription of one phase: its layout, blocks and scales.
+
+    What one phase contributes to an NLP — the NLP variables' layout (decisions, states
+    at every column, controls at every control point), the interval and boundary
+    blocks with their row bounds, the variable bounds, and the rule that sizes every
+    variable and row (:mod:`aerotraj.ocp.scaling`) — and the numeric helpers a
+    :class:`~aerotraj.ocp.solution.Solution` reads its answer with. Solving is not its
+    job: :class:`CollocationSolver` (one phase) and
+    :class:`~aerotraj.ocp.multiphase_solver.MultiPhaseSolver` (many) assemble the blocks
+    into one NLP and solve it with :class:`~aerotraj.ocp.nlp.NLPCore`.
 
     Parameters
     ----------
     problem : OptimalControlProblem
         The validated statement.
-    tol : float
-        Ipopt's convergence tolerance (scaled NLP error). The default, Ipopt's own
-        1e-8, ends the bow-elevation solve one Newton step earlier than 1e-10 with the
-        same elevation to 1e-9°: the discretisation, not the solver, sets the error.
-    ipopt : mapping, optional
-        Further Ipopt options (without the ``ipopt.`` prefix), overriding
-        :data:`IPOPT_DEFAULTS`.
-    solver : {"ipopt", "newton", "auto"}
-        Default of :meth:`solve`'s ``solver``.
-    newton_tol : float
-        Newton's tolerance on the largest scaled residual (rows scaled by the magnitude
-        of their state, at least 1; see :mod:`aerotraj.ocp.newton`).
-    linear_solver : str
-        CasADi sparse linear solver of the Newton steps (``"qr"``; ``"csparse"``).
     scaling : bool or {"auto", "none"}
         ``True``/``"auto"`` (default): Ipopt solves the NLP in scaled variables, rows and
         objective (:mod:`aerotraj.ocp.scaling`; user scales by name from
         :meth:`OptimalControlProblem.scale`); ``False``/``"none"``: in natural units.
-    nlp : bool
-        ``False``: transcribe only, without assembling the NLP or creating a solver: the
-        phase of a :class:`~aerotraj.ocp.multiphase.MultiPhaseProblem`, whose one NLP
-        assembles the blocks of every phase. Its :meth:`solve` is then unavailable.
 
     Attributes
     ----------
     problem : OptimalControlProblem
     n_variables, n_constraints : int
-        Size of the NLP.
-    last : Solution or None
-        The previous solution, the warm start of the next :meth:`solve`.
-    default_solver : str
-        The ``solver`` option.
-    square : bool
-        The NLP is a square system of equations (as many equality constraints as
-        variables, no inequality, no objective, no fixed variable): Newton applies.
-    square_reason : str
-        Why it is not square ("" if it is).
+        Size of the phase's part of the NLP.
+    blocks : list of Block
+        Its interval and boundary blocks (:mod:`aerotraj.ocp.blocks`).
+    lbg, ubg, lbx, ubx : ndarray
+        Bounds of its rows and variables.
+    shape : tuple of int
+        ``(decisions, nx, state columns, nu, control points)``.
     scaling : bool
         Ipopt sees the scaled NLP.
     """
 
-    def __init__(self, problem, *, tol: float = 1e-8, ipopt: Mapping | None = None,
-                 solver: str = "ipopt", newton_tol: float = 1e-12, linear_solver: str = "qr",
-                 scaling=True, nlp: bool = True):
-        self.default_solver = self._check_solver(solver)
+    def __init__(self, problem, *, scaling=True):
         self.scaling = scaling_mode(scaling)
-        self._newton_options = {"tol": float(newton_tol), "linear_solver": linear_solver}
         self.problem = problem
         m, sch, ctrl = problem.model, problem.scheme, problem.control
         d, N, nx, nu = sch.degree, problem.intervals, m.nx, m.nu
@@ -170,7 +134,7 @@ class CollocationSolver:
         theta = ca.vertcat(P, D)
         ncol = N * (d + 1) + 1
         n_dec = len(self.variable_names)
-        self._span = ca.Function("span", [theta], [problem.start, problem.end])
+        self.span_function = ca.Function("span", [theta], [problem.start, problem.end])
 
         # pointwise expressions: path bounds and integrand
         x, u, s = m.x, m.u, m.s
@@ -188,77 +152,57 @@ class CollocationSolver:
         rates = hk * m.f.map(d)(Xc[:, 1:], u_pts if k == 0 else u_pts[:, 1:], m.p)   # nonlinear part of the defects
         path_pts, integrand = pointwise.map(d + 1)(Xc, u_pts, s_pts, theta)
         quad = hk * ca.mtimes(integrand[:, 1:], ca.DM(sch.B))
-        self._path_cols = list(range(d + 1)) if tau[-1] < 1.0 else list(range(d))   # Radau: τ_d = next mesh point
+        # Path rows at every collocation point with the interval's own control. Radau's τ_d = 1 is a
+        # collocation point: its rows are the interval's own unless continuous controls make them the
+        # next interval's first rows (the same state and control), and the last interval's then stand
+        # for the final point's.
+        shared_end = tau[-1] == 1.0 and ctrl.continuous
+        self._path_cols = list(range(d)) if shared_end else list(range(d + 1))
+        self._final_path = tau[-1] < 1.0 or shared_end
         interval = ca.Function("interval", [Xc, uk, sk, hk, theta], [rates, quad, path_pts[:, self._path_cols]])
 
         self._boundary = {}
         for side, conds in (("initial", problem.initial_conditions), ("final", problem.final_conditions)):
             self._boundary[side] = ca.Function(side, [x, u, s, theta], [
                 ca.vertcat(*[c.expr - c.offset for c in conds]) if conds else ca.SX(0, 1)])
+        self._offsets = {side: ca.Function(f"{side}_offsets", [theta], [
+            ca.vertcat(*[c.offset for c in conds]) if conds else ca.SX(0, 1)])
+            for side, conds in (("initial", problem.initial_conditions), ("final", problem.final_conditions))}
         terminal = ca.Function("terminal", [x, u, s, theta], [problem.terminal_cost])
         self.blocks, lbg, ubg = self._blocks(interval, pointwise, terminal)
-        self._lbg, self._ubg = np.concatenate(lbg), np.concatenate(ubg)
-        self._lbx, self._ubx = self._variable_bounds(ncol)
-        self.n_variables, self.n_constraints = n_dec + nx * ncol + nu * ncu, self._lbg.size
-        self._shape = (len(self.variable_names), nx, ncol, nu, ncu)
+        self.lbg, self.ubg = np.concatenate(lbg), np.concatenate(ubg)
+        self.lbx, self.ubx = self._variable_bounds(ncol)
+        self.n_variables, self.n_constraints = n_dec + nx * ncol + nu * ncu, self.lbg.size
+        self.shape = (len(self.variable_names), nx, ncol, nu, ncu)
         self._column_interval = np.minimum(np.arange(ncol) // (d + 1), N - 1)
-        self._column_controls = self._column_control_matrix(ncol) if k else None
+        self._column_controls = self._column_control_points(ncol) if k else None
         self._guards = m.guard_function.map(ncol) if m.guards else None
         self._theta_to_p = ca.Function("model_p", [theta], [m.p])
         fixed = [(self._plain(c.expr), c) for c in problem.initial_conditions if c.lower == c.upper]
         fixed = [(kind_i[1], c) for kind_i, c in fixed if kind_i is not None and kind_i[0] == "state"]
-        self._fixed_states = [i for i, _ in fixed]
-        self._fixed_values = ca.Function("fixed_x0", [theta], [ca.vertcat(*[c.offset + c.lower for _, c in fixed])
+        self.fixed_states = [i for i, _ in fixed]
+        self.fixed_values = ca.Function("fixed_x0", [theta], [ca.vertcat(*[c.offset + c.lower for _, c in fixed])
                                                                if fixed else ca.SX(0, 1)])
-        self._post = self._post_function(ncol)
+        self.post = self._post_function(ncol)
         self._column_outputs = None
-        self._scales: Scales | None = None
-        self.last: Solution | None = None
-        self._nlp = None
-        self.square, self.square_reason = False, "it is a phase of a multi-phase problem"
-        if nlp:
-            self._create_solvers(tol, ipopt)
-
-    def _create_solvers(self, tol, ipopt) -> None:
-        """Assemble the NLP of the blocks and create its Ipopt solver (on the scaled NLP if ``scaling``)."""
-        nlp, derivatives = assemble_nlp(self.blocks, self.n_variables, len(self.parameter_names))
-        opts = {"print_time": False, "no_nlp_grad": True, "calc_lam_p": False, "ipopt.tol": float(tol)}
-        user = dict(ipopt or {})
-        opts.update({f"ipopt.{k}": v for k, v in {**IPOPT_DEFAULTS, **user}.items()})
-        self.options = opts
-        self._nlp = (nlp, derivatives)
-        self._ipopt_nlp = scaled_nlp(nlp, derivatives) if self.scaling else self._nlp
-        self._solver = BufferedCall(ca.nlpsol("ocp", "ipopt", self._ipopt_nlp[0], {**opts, **self._ipopt_nlp[1]}))
-        self._warm_options = {**opts, **{f"ipopt.{k}": v for k, v in {**IPOPT_WARM, **user}.items()}}
-        self._warm_solver = None
-        reason = square_reason(self.n_variables, self._lbg, self._ubg, self._lbx, self._ubx,
-                               not ca.depends_on(nlp["f"], nlp["x"]))
-        self.square, self.square_reason = reason is None, reason or ""
-        self._square_newton = None
-        self._zeros_x, self._zeros_g = np.zeros(self.n_variables), np.zeros(self.n_constraints)
-
-    @staticmethod
-    def _check_solver(solver):
-        if solver not in SOLVERS:
-            raise ProblemError(f"solver must be one of {', '.join(map(repr, SOLVERS))}, got {solver!r}")
-        return solver
 
     # -- construction helpers ----------------------------------------------------------
-    def _column_control_matrix(self, ncol) -> np.ndarray:
-        """``M``, shape ``(ncu, ncol)``: the controls at the state columns are ``U @ M``.
+    def _column_control_points(self, ncol):
+        """Which control points make the controls at every state column, and with what weights.
 
-        A column at a mesh point takes the polynomial of the interval it starts (the last
-        column: the end of the last interval), as the interval blocks do.
+        ``(points, weights)``, each of shape ``(k + 1, ncol)``: the controls at column ``c`` are
+        ``Σ_m weights[m, c] U[:, points[m, c]]``. A column at a mesh point takes the polynomial of
+        the interval it starts (the last column: the end of the last interval), as the interval
+        blocks do. Storage is ``O(k N)``, not the ``O(N²)`` of a dense matrix.
         """
         prob = self.problem
         d, N, ctrl = prob.scheme.degree, prob.intervals, prob.control
-        cols = ctrl.columns(N)
-        M = np.zeros((ctrl.count(N), ncol))
+        cols = ctrl.columns(N)                                                   # (k+1, N)
         basis = ctrl.basis_matrix(prob.scheme.tau)                               # (d+1, k+1)
-        for i in range(N):
-            M[cols[:, i], i * (d + 1):(i + 1) * (d + 1)] = basis.T
-        M[cols[:, -1], -1] = ctrl.basis_matrix([1.0])[0]
-        return M
+        points = np.concatenate([np.repeat(cols, d + 1, axis=1), cols[:, -1:]], axis=1)
+        weights = np.concatenate([np.tile(basis.T, (1, N)), ctrl.basis_matrix([1.0]).T], axis=1)
+        assert points.shape[1] == ncol
+        return points, weights
 
     def controls_at_columns(self, U):
         """Controls at every state column from the control-point values ``U`` (nu, ncu).
@@ -270,9 +214,14 @@ class CollocationSolver:
         """
         if self._column_controls is None:                     # piecewise constant: the interval's value
             return U[:, self._column_interval.tolist()] if isinstance(U, ca.SX) else U[:, self._column_interval]
+        points, weights = self._column_controls
         if isinstance(U, ca.SX):
-            return ca.mtimes(U, ca.DM(ca.sparsify(ca.DM(self._column_controls))))
-        return np.asarray(U) @ self._column_controls
+            ncu, ncol = U.shape[1], points.shape[1]
+            keep = weights != 0.0
+            matrix = ca.DM(ca.Sparsity.triplet(ncu, ncol, points[keep].tolist(),
+                                               np.nonzero(keep)[1].tolist()), weights[keep])
+            return ca.mtimes(U, matrix)
+        return np.einsum("mc,umc->uc", weights, np.asarray(U)[:, points])
 
     def _blocks(self, interval, pointwise, terminal):
         """The interval and boundary blocks of the NLP with their constraint bounds."""
@@ -287,7 +236,7 @@ class CollocationSolver:
         p_index = np.arange(n_dec)
         Pv, Dv = ca.SX.sym("P", n_dec), ca.SX.sym("D", n_p)
         th = ca.vertcat(Pv, Dv)
-        s0, sf = self._span(th)
+        s0, sf = self.span_function(th)
         sense = prob.sense
 
         # interval i: v = [states at its d+1 points; state at the next mesh point; controls at its k+1
@@ -328,9 +277,10 @@ class CollocationSolver:
             lo, hi = [c_.lower for c_ in conds], [c_.upper for c_ in conds]
             objective = ca.SX(0)
             if side == "final":
-                path_end, _ = pointwise(x, u, sf, th)
-                rows.append(path_end)
-                lo, hi = lo + path_lb, hi + path_ub
+                if self._final_path:
+                    path_end, _ = pointwise(x, u, sf, th)
+                    rows.append(path_end)
+                    lo, hi = lo + path_lb, hi + path_ub
                 objective = sense * terminal(x, u, sf, th)
             g_side = ca.vertcat(*rows)
             if g_side.numel() == 0 and not ca.depends_on(objective, ca.vertcat(x, u, Pv)):
@@ -344,10 +294,10 @@ class CollocationSolver:
 
     def _post_function(self, ncol) -> ca.Function:
         """``(w, p) -> (start, end, violations per guard)``: what every Solution needs, in one call."""
-        n_dec, nx, _, nu, ncu = self._shape
+        n_dec, nx, _, nu, ncu = self.shape
         w, D = ca.SX.sym("w", self.n_variables), ca.SX.sym("p", len(self.parameter_names))
         th = ca.vertcat(w[:n_dec], D)
-        s0, sf = self._span(th)
+        s0, sf = self.span_function(th)
         bad = ca.SX(0, 1)
         if self._guards is not None:
             Z = ca.reshape(w[n_dec:n_dec + nx * ncol], nx, ncol)
@@ -367,7 +317,7 @@ class CollocationSolver:
         state, control or decision to that variable, any other condition to itself.
         """
         prob = self.problem
-        n_dec, nx, _, nu, _ = self._shape
+        n_dec, nx, _, nu, _ = self.shape
         d, N = prob.scheme.degree, prob.intervals
         npath = len(self._path_constraints())
         path = nx + nu + n_dec + np.arange(npath)
@@ -380,7 +330,8 @@ class CollocationSolver:
                 return nx + nu + n_dec + npath + j
             return {"state": 0, "control": nx, "decision": nx + nu}[kind[0]] + kind[1]
 
-        groups = np.concatenate([np.tile(per, N), [group(j, c) for j, c in enumerate(conds)], path]).astype(int)
+        groups = np.concatenate([np.tile(per, N), [group(j, c) for j, c in enumerate(conds)],
+                                 path if self._final_path else []]).astype(int)
         assert groups.size == self.n_constraints, (groups.size, self.n_constraints)
         return groups
 
@@ -389,7 +340,7 @@ class CollocationSolver:
 
         Rows about no single variable (path constraints, conditions on expressions) have scale 1.
         """
-        n_dec, nx, ncol, nu, ncu = self._shape
+        n_dec, nx, ncol, nu, ncu = self.shape
         w = ca.SX.sym("w", self.n_variables)
         Z = ca.reshape(w[n_dec:n_dec + nx * ncol], nx, ncol)
         U = ca.reshape(w[n_dec + nx * ncol:], nu, ncu)
@@ -400,7 +351,7 @@ class CollocationSolver:
         return ca.Function("row_scale", [w], [scales[self.row_groups().tolist()]], ["w"], ["s"])
 
     # -- scaling ---------------------------------------------------------------------------
-    def name_scales(self, x0=None) -> dict:
+    def name_scales(self, x0=None, parameters=None) -> dict:
         """The scale of every state, control and decision variable by name (:mod:`aerotraj.ocp.scaling`).
 
         Parameters
@@ -409,11 +360,16 @@ class CollocationSolver:
             A starting point whose magnitudes size the names; without it, names the
             statement does not size (no user scale, no numeric boundary condition) are
             ``None``.
+        parameters : ndarray, optional
+            The parameter vector of the solve: with ``x0``, states and controls that
+            nothing sizes take the scale the dynamics give them
+            (:func:`~aerotraj.ocp.scaling.propagated_scales`).
         """
         prob = self.problem
         m = prob.model
-        n_dec, nx, ncol, nu, ncu = self._shape
+        n_dec, nx, ncol, nu, ncu = self.shape
         user = prob.scales
+        unsized = []
         conds = {}
         for c in prob.initial_conditions + prob.final_conditions:
             kind = self._plain(c.expr)
@@ -421,7 +377,7 @@ class CollocationSolver:
                 conds.setdefault(kind, []).extend([c.lower, c.upper])
         if x0 is not None:
             decisions, Z, U = self.unpack(x0)
-        lbx, ubx = self._lbx, self._ubx
+        lbx, ubx = self.lbx, self.ubx
         out = {}
         for kind, names, first, count in (("state", m.state_names, n_dec, ncol),
                                           ("control", m.control_names, n_dec + nx * ncol, ncu),
@@ -438,19 +394,52 @@ class CollocationSolver:
                 else:
                     mags = np.abs({"state": lambda: Z[i], "control": lambda: U[i],
                                    "decision": lambda: decisions[i:i + 1]}[kind]()).tolist()
-                out[name] = name_scale(user.get(name), values, mags, [lbx[at].min(), ubx[at].max()])
+                bounds = [lbx[at].min(), ubx[at].max()]
+                out[name] = name_scale(user.get(name), values, mags, bounds)
+                if not sized(user.get(name), values, mags, bounds):
+                    unsized.append(name)
+        if x0 is not None and parameters is not None and unsized:
+            # the states whose conditions the starting point misses by more than its own values:
+            # the dynamics must carry them there, through the unsized names in their rates
+            missed = set()
+            for col, side in ((0, prob.initial_conditions), (-1, prob.final_conditions)):
+                for c in side:
+                    kind = self._plain(c.expr)
+                    if kind is None or kind[0] != "state" or not c.offset.is_zero():
+                        continue
+                    i = kind[1]
+                    if any(math.isfinite(v) and abs(v - Z[i, col]) > max(NEGLIGIBLE, np.max(np.abs(Z[i])))
+                           for v in (c.lower, c.upper)):
+                        missed.add(i)
+            missed = sorted(missed)
+            if missed:
+                out.update(self._propagated(out, unsized, missed, decisions, Z, U, parameters))
         return out
+
+    def _propagated(self, scales: dict, unsized: list, sources: list, decisions, Z, U, parameters) -> dict:
+        """Scales of the unsized states and controls from the rates of the ``sources`` states (at ``x0``)."""
+        m = self.problem.model
+        if self.__dict__.get("_rate_jacobian") is None:
+            self._rate_jacobian = ca.Function("rate_jacobian", [m.x, m.u, m.p],
+                                              [ca.densify(ca.jacobian(m.rhs, ca.vertcat(m.x, m.u)))])
+        theta = np.concatenate([decisions, parameters])
+        s0, sf = self.span_values(decisions, parameters)
+        p = self.model_p(theta)
+        cols = sorted({0, Z.shape[1] // 2, Z.shape[1] - 1})
+        ucols = self.controls_at_columns(U)[:, cols] if m.nu else np.zeros((0, len(cols)))
+        J = np.max([np.abs(np.asarray(self._rate_jacobian(Z[:, c], ucols[:, j], p))) for j, c in enumerate(cols)],
+                   axis=0)
+        names = (*m.state_names, *m.control_names)
+        return propagated_scales([scales[n] for n in m.state_names], names, J, abs(sf - s0), unsized, sources)
 
     @property
     def scales(self) -> dict:
-        """The scales Ipopt's variables use, by name (states, controls, decisions).
+        """The scales the statement alone gives the names (states, controls, decisions).
 
-        Fixed by the first solve (from the statement and its starting point); before it,
-        names only the starting point can size are ``None``. Empty without scaling.
+        Names only a starting point can size are ``None``; a solve sizes them from its
+        own starting point (:attr:`Solution.scales`). Empty without scaling.
         """
-        if not self.scaling:
-            return {}
-        return dict(self._name_scales) if self._scales is not None else self.name_scales()
+        return self.name_scales() if self.scaling else {}
 
     def row_scales(self, names: Mapping) -> np.ndarray:
         """The scale of every constraint row from the scales of the names (see :meth:`row_groups`).
@@ -479,18 +468,26 @@ class CollocationSolver:
             Scale of every state, control and decision by name (:meth:`name_scales`).
         """
         m = self.problem.model
-        _, _, ncol, _, ncu = self._shape
+        _, _, ncol, _, ncu = self.shape
         return self.pack([names[n] for n in self.variable_names],
                          np.repeat(np.array([[names[n]] for n in m.state_names]).reshape(-1, 1), ncol, axis=1),
                          np.repeat(np.array([[names[n]] for n in m.control_names]).reshape(-1, 1), ncu, axis=1))
 
-    def _scales_for(self, x0, p) -> Scales:
-        """The scales, fixed at the first solve from the statement and its starting point ``x0``."""
-        if self._scales is None:
-            self._name_scales = self.name_scales(x0)
-            self._scales = Scales(self.variable_scales(self._name_scales), self.row_scales(self._name_scales),
-                                  self.problem.objective_scale)
-        return self._scales
+    def scales_for(self, x0, parameters=None) -> tuple[dict, Scales]:
+        """The scales of a solve from the statement and its own starting point ``x0``.
+
+        Returns the scale of every name and the :class:`~aerotraj.ocp.scaling.Scales` of
+        every variable and row: a function of the statement and ``x0`` only.
+
+        Parameters
+        ----------
+        x0 : ndarray
+            The starting point of the solve.
+        parameters : ndarray, optional
+            Its parameter vector (sizes what only the dynamics size, :meth:`name_scales`).
+        """
+        names = self.name_scales(x0, parameters)
+        return names, Scales(self.variable_scales(names), self.row_scales(names), self.problem.objective_scale)
 
     def interval_flow(self, rtol: float, atol: float):
         """The CVODES flow over one mesh interval that :meth:`Solution.verify` uses.
@@ -505,14 +502,6 @@ class CollocationSolver:
         """
         return interval_flow(self.problem.model, self.problem.control, rtol=rtol, atol=atol)
 
-    def _newton(self) -> SquareNewton:
-        """The Newton solver of the square NLP, created on first use."""
-        if self._square_newton is None:
-            nlp, derivatives = self._nlp
-            self._square_newton = SquareNewton(nlp, derivatives["jac_g"], self._lbg, self._row_scale_function(),
-                                               **self._newton_options)
-        return self._square_newton
-
     def variable_name(self, i: int) -> str:
         """What NLP variable ``i`` is (``"theta0"``, ``"z_f at point 12 of 37"``, ``"control a in interval 3"``).
 
@@ -524,7 +513,7 @@ class CollocationSolver:
         i : int
             Index into the NLP vector.
         """
-        n_dec, nx, ncol, nu, ncu = self._shape
+        n_dec, nx, ncol, nu, ncu = self.shape
         m = self.problem.model
         if i < n_dec:
             return self.variable_names[i]
@@ -596,7 +585,7 @@ class CollocationSolver:
         data : ndarray
             Problem-parameter values, in ``parameter_names`` order.
         """
-        s0, sf = self._span(np.concatenate([decisions, data]))
+        s0, sf = self.span_function(np.concatenate([decisions, data]))
         return float(s0), float(sf)
 
     def unpack(self, w: np.ndarray):
@@ -609,7 +598,7 @@ class CollocationSolver:
         w : ndarray
             The NLP variable vector.
         """
-        n_dec, nx, ncol, nu, ncu = self._shape
+        n_dec, nx, ncol, nu, ncu = self.shape
         w = np.asarray(w, dtype=float).reshape(-1)
         Z = w[n_dec:n_dec + nx * ncol].reshape(ncol, nx).T
         U = w[n_dec + nx * ncol:].reshape(ncu, nu).T
@@ -706,10 +695,10 @@ class CollocationSolver:
         if self._column_outputs is None:
             prob = self.problem
             m = prob.model
-            n_dec, nx, ncol, nu, ncu = self._shape
+            n_dec, nx, ncol, nu, ncu = self.shape
             ws, D = ca.SX.sym("w", self.n_variables), ca.SX.sym("p", len(self.parameter_names))
             th = ca.vertcat(ws[:n_dec], D)
-            s0, sf = self._span(th)
+            s0, sf = self.span_function(th)
             Z = ca.reshape(ws[n_dec:n_dec + nx * ncol], nx, ncol)
             U = self.controls_at_columns(ca.reshape(ws[n_dec + nx * ncol:], nu, ncu))
             pts = s0 + (sf - s0) * ca.DM(self.points(0.0, 1.0)).T
@@ -754,7 +743,7 @@ class CollocationSolver:
             ``parameter_names``).
         """
         x0 = np.full(self.problem.model.nx, np.nan)
-        x0[self._fixed_states] = np.asarray(self._fixed_values(theta)).reshape(-1)
+        x0[self.fixed_states] = np.asarray(self.fixed_values(theta)).reshape(-1)
         return None if np.any(np.isnan(x0)) else x0
 
     def boundary_residuals(self, side: str, x, u, s, theta) -> np.ndarray:
@@ -778,17 +767,147 @@ class CollocationSolver:
             return np.zeros(0)
         return np.asarray(self._boundary[side](x, u, s, theta)).reshape(-1)
 
-    # -- solve ----------------------------------------------------------------------------
-    def _warm(self):
-        """The warm-start solver: same NLP and derivative functions, created on first use."""
-        if self._warm_solver is None:
-            nlp, derivatives = self._ipopt_nlp
-            warm = ca.nlpsol("ocp_warm", "ipopt", nlp, {**self._warm_options, **derivatives})
-            self._warm_solver = BufferedCall(warm)
-        return self._warm_solver
+    def condition_rows(self) -> np.ndarray:
+        """Constraint rows of the initial then the final conditions, in statement order."""
+        prob = self.problem
+        n_cond = len(prob.initial_conditions) + len(prob.final_conditions)
+        first = prob.intervals * (prob.model.nx * (prob.scheme.degree + 1)
+                                  + len(self._path_constraints()) * len(self._path_cols))
+        return first + np.arange(n_cond)
 
-    def solve(self, parameters: Mapping | None = None, *, guess=None, bounds: Mapping | None = None,
-              warm: bool = True, solver: str | None = None) -> Solution:
+    def unmet_conditions(self, g, theta, row_scales=None) -> list[str]:
+        """The initial and final conditions that rows ``g`` violate (see :mod:`aerotraj.ocp.verdict`).
+
+        Parameters
+        ----------
+        g : array_like
+            The constraint rows at the solution (natural units).
+        theta : array_like
+            Decision values followed by the problem-parameter values.
+        row_scales : array_like, optional
+            The scale of every constraint row the solve used (ones if None).
+        """
+        prob = self.problem
+        rows = self.condition_rows()
+        scales = np.ones(rows.size) if row_scales is None else np.asarray(row_scales)[rows]
+        offsets = np.concatenate([np.asarray(self._offsets[side](theta)).reshape(-1) for side in ("initial", "final")])
+        return unmet_conditions(prob.initial_conditions + prob.final_conditions, np.asarray(g).reshape(-1)[rows],
+                                offsets, scales)
+
+    def largest_violation(self, g, row_scales=None) -> float:
+        """The largest violation of the constraint rows ``g``, each relative to its row's scale.
+
+        Parameters
+        ----------
+        g : array_like
+            The constraint rows at a point (natural units).
+        row_scales : array_like, optional
+            The scale of every row (ones if None).
+        """
+        return largest_violation(g, self.lbg, self.ubg, row_scales)
+
+    # -- solve ----------------------------------------------------------------------------
+def start_point(start, guess, owner):
+    """What a ``start=`` argument means: ``(guess, multipliers)`` of a solve.
+
+    A :class:`~aerotraj.ocp.solution.Solution` of the same solver (``owner``) is a warm
+    start: its primal point and multipliers. Anything else given as ``start`` (a
+    Solution of another mesh, a Trajectory, a guess mapping) is a guess, as ``guess=``.
+
+    Parameters
+    ----------
+    start : Solution, Trajectory, mapping or None
+        The ``start=`` argument.
+    guess : object or None
+        The ``guess=`` argument (at most one of the two).
+    owner : object
+        The solver being called.
+    """
+    if start is None:
+        return guess, None
+    if guess is not None:
+        raise ProblemError("give either guess= (a starting trajectory) or start= (a previous solution, or a "
+                           "guess), not both")
+    nlp = getattr(start, "nlp", None)
+    if getattr(start, "solver", None) is owner and isinstance(nlp, dict):
+        return None, (np.asarray(nlp["x"], dtype=float), (np.asarray(nlp["lam_x"]), np.asarray(nlp["lam_g"])))
+    return start, None
+
+
+class CollocationSolver(PhaseTranscription):
+    """A one-phase problem's NLP, built once, and its solvers (Ipopt; Newton for a square system).
+
+    The transcription (:class:`PhaseTranscription`) assembled into one NLP
+    (:func:`~aerotraj.ocp.blocks.assemble_nlp`) and solved by
+    :class:`~aerotraj.ocp.nlp.NLPCore` — the same core a multi-phase problem uses.
+    A solver holds no answer: every :meth:`solve` depends only on its arguments; pass
+    ``start=`` a previous solution to warm-start from it.
+
+    Parameters
+    ----------
+    problem : OptimalControlProblem
+        The validated statement.
+    tol : float
+        Ipopt's convergence tolerance (scaled NLP error). The default, Ipopt's own
+        1e-8, ends the bow-elevation solve one Newton step earlier than 1e-10 with the
+        same elevation to 1e-9°: the discretisation, not the solver, sets the error.
+    ipopt : mapping, optional
+        Further Ipopt options (without the ``ipopt.`` prefix), overriding
+        :data:`~aerotraj.ocp.nlp.IPOPT_DEFAULTS`.
+    solver : {"ipopt", "newton", "auto"}
+        Default of :meth:`solve`'s ``solver``.
+    newton_tol : float
+        Newton's tolerance on the largest scaled residual (rows scaled by the magnitude
+        of their state, at least 1; see :mod:`aerotraj.ocp.newton`).
+    linear_solver : str
+        CasADi sparse linear solver of the Newton steps (``"qr"``; ``"csparse"``).
+    scaling : bool or {"auto", "none"}
+        Automatic scaling (:class:`PhaseTranscription`).
+
+    Attributes
+    ----------
+    core : NLPCore
+        The assembled NLP and its Ipopt instances.
+    options : dict
+        Ipopt's options (``ipopt.`` prefixed).
+    default_solver : str
+        The ``solver`` option.
+    square : bool
+        The NLP is a square system of equations (as many equality constraints as
+        variables, no inequality, no objective, no fixed variable): Newton applies.
+    square_reason : str
+        Why it is not square ("" if it is).
+    """
+
+    def __init__(self, problem, *, tol: float = 1e-8, ipopt: Mapping | None = None,
+                 solver: str = "ipopt", newton_tol: float = 1e-12, linear_solver: str = "qr",
+                 scaling=True):
+        self.default_solver = self._check_solver(solver)
+        super().__init__(problem, scaling=scaling)
+        nlp, derivatives = assemble_nlp(self.blocks, self.n_variables, len(self.parameter_names))
+        self.core = NLPCore(nlp, derivatives, name="ocp", tol=tol, ipopt=ipopt, scaling=self.scaling)
+        self.options = self.core.options
+        reason = square_reason(self.n_variables, self.lbg, self.ubg, self.lbx, self.ubx,
+                               not ca.depends_on(nlp["f"], nlp["x"]))
+        self.square, self.square_reason = reason is None, reason or ""
+        self._newton_options = {"tol": float(newton_tol), "linear_solver": linear_solver}
+        self._square_newton = None
+
+    @staticmethod
+    def _check_solver(solver):
+        if solver not in SOLVERS:
+            raise ProblemError(f"solver must be one of {', '.join(map(repr, SOLVERS))}, got {solver!r}")
+        return solver
+
+    def _newton(self) -> SquareNewton:
+        """The Newton solver of the square NLP, created on first use (it holds no answer)."""
+        if self._square_newton is None:
+            self._square_newton = SquareNewton(self.core.nlp, self.core.derivatives["jac_g"], self.lbg,
+                                               self._row_scale_function(), **self._newton_options)
+        return self._square_newton
+
+    def solve(self, parameters: Mapping | None = None, *, guess=None, start=None, bounds: Mapping | None = None,
+              solver: str | None = None) -> Solution:
         """Solve the NLP for the given parameter values.
 
         Parameters
@@ -797,33 +916,32 @@ class CollocationSolver:
             Values of problem parameters (:meth:`OptimalControlProblem.parameter`) and
             model parameters by name; the others keep their defaults.
         guess : Trajectory, Solution, mapping or None
-            Initial guess (see :func:`aerotraj.ocp.guess.initial_guess`). ``None``: the
-            previous solution if ``warm`` and one exists (a warm re-solve), otherwise a
-            simulation of the decision variables' guesses.
+            Initial guess (see :func:`aerotraj.ocp.guess.initial_guess`). ``None``: a
+            simulation of the decision variables' guesses (never an earlier answer).
+        start : Solution, Trajectory or mapping, optional
+            The one way to warm-start: a previous :class:`Solution` of this solver
+            starts Ipopt from its primal-dual point (warm options,
+            :data:`~aerotraj.ocp.nlp.IPOPT_WARM`); a solution of another solver, a
+            trajectory or a mapping is a guess, as ``guess=`` (give one of the two).
         bounds : mapping of decision name to (lower, upper), optional
             New bounds of decision variables for this solve.
-        warm : bool
-            Start from the previous solution's primal-dual point when ``guess`` is None.
         solver : {"ipopt", "newton", "auto"}, optional
             ``"ipopt"``: Ipopt. ``"newton"``: Newton's method on the equations of a square
             problem (:mod:`aerotraj.ocp.newton`), from the same starting point; Ipopt if
             the problem is not square, or if Newton fails or its root lies outside the
-            bounds. ``"auto"``: Newton for a warm re-solve of a square problem, Ipopt
-            otherwise. Default: the solver's ``solver`` option. ``Solution.method`` says
-            which solver produced the answer.
+            bounds. ``"auto"``: Newton for a warm start (``start=`` a solution of this
+            solver) of a square problem, Ipopt otherwise. Default: the solver's
+            ``solver`` option. ``Solution.method`` says which solver produced the answer.
 
         Returns
         -------
         Solution
             Check ``success``; on failure ``message`` gives Ipopt's status and the
-            solution holds the last iterate.
+            solution holds the last iterate. The answer depends on the arguments only.
         """
-        if self._nlp is None:
-            raise ProblemError("this solver transcribes a phase of a multi-phase problem (nlp=False): solve the "
-                               "MultiPhaseProblem instead")
         method = self.default_solver if solver is None else self._check_solver(solver)
         p = self.parameter_vector(parameters)
-        lbx, ubx = self._lbx, self._ubx
+        lbx, ubx = self.lbx, self.ubx
         if bounds:
             lbx, ubx = lbx.copy(), ubx.copy()
             for name, (lo, hi) in dict(bounds).items():
@@ -834,35 +952,25 @@ class CollocationSolver:
                     raise ProblemError(f"bounds of {name!r}: lower {lo} must be below upper {hi}")
                 i = self.variable_names.index(name)
                 lbx[i], ubx[i] = float(lo), float(hi)
-        warm_start = guess is None and warm and self.last is not None
-        x0 = self.last.nlp["x"] if warm_start else initial_guess(self, guess, p)
+        guess, warm = start_point(start, guess, self)
+        x0 = warm[0] if warm is not None else initial_guess(self, guess, p)
         note, newton_stats = "", None
-        if method == "newton" or (method == "auto" and warm_start):
+        if method == "newton" or (method == "auto" and warm is not None):
             if self.square:
                 w, info, failure = self._newton().solve(x0, p, lbx, ubx, self.variable_name)
                 if failure is None:
-                    nlp = {"x": w, "f": info.pop("f"), "g": info.pop("g"), "lam_x": self._zeros_x.copy(),
-                           "lam_g": self._zeros_g.copy()}
-                    self.last = Solution(self, nlp, info, p, info["t_wall_total"])
-                    return self.last
+                    nlp = {"x": w, "f": info.pop("f"), "g": info.pop("g"), "lam_x": np.zeros(self.n_variables),
+                           "lam_g": np.zeros(self.n_constraints)}
+                    return Solution(self, nlp, info, p, info["t_wall_total"])
                 note = f"Newton failed: {failure}; solved by Ipopt from the same start"
                 newton_stats = {k: v for k, v in info.items() if k not in ("f", "g")}
             elif method == "newton":
                 note = f"Newton does not apply: {self.square_reason}; solved by Ipopt"
-        if warm_start:
-            lam_x, lam_g, ipopt = self.last.nlp["lam_x"], self.last.nlp["lam_g"], self._warm()
-        else:
-            lam_x, lam_g, ipopt = self._zeros_x, self._zeros_g, self._solver
-        tic = time.perf_counter()
-        args = dict(x0=x0, p=p, lbx=lbx, ubx=ubx, lbg=self._lbg, ubg=self._ubg, lam_x0=lam_x, lam_g0=lam_g)
-        if self.scaling:
-            scales = self._scales_for(x0, p)
-            nlp = scales.natural_result(ipopt.named(**scales.scaled_arguments(**args)))
-        else:
-            nlp = ipopt.named(**args)
-        elapsed = time.perf_counter() - tic
-        stats = {**ipopt.stats(), "solver": "ipopt"}
+        names, scales = self.scales_for(x0, p) if self.scaling else ({}, None)
+        result = self.core.solve(x0=x0, p=p, lbx=lbx, ubx=ubx, lbg=self.lbg, ubg=self.ubg, scales=scales,
+                                 multipliers=None if warm is None else warm[1])
+        stats = dict(result.stats)
         if newton_stats is not None:
             stats["newton"] = newton_stats
-        self.last = Solution(self, nlp, stats, p, elapsed, note=note)
-        return self.last
+        return Solution(self, result.nlp, stats, p, result.elapsed, note=note, row_scales=result.row_scales,
+                        options=self.options, scales=names)
