@@ -156,7 +156,8 @@ def main(argv=None) -> int:
             warnings.simplefilter("ignore")
             aerosandbox_elevation()
     app = ProjectileLaunch()                         # the app's object for resolve(): elevation() once
-    assert app.elevation(R).success
+    app_first = app.elevation(R)                     # resolve() starts from it, passed explicitly
+    assert app_first.success
 
     keys = ("model", "build", "first", "total", "with_model", "warm_ipopt", "warm_newton", "resolve", "app",
             "shoot", "shoot_fair", "DOP853", "RK45", "scipy_warm", "asb")
@@ -193,7 +194,7 @@ def main(argv=None) -> int:
             assert sol.success and sol.method == key[5:], sol.message
             record(key, t, sol.variables["theta0"], target)
             iterations[key] = sol.iterations
-        t, res = stopwatch(lambda: app.resolve(WARM[k % 2]))
+        t, res = stopwatch(lambda: app.resolve(WARM[k % 2], start=app_first))
         assert res.success and res.solution.method == "newton", res.message
         record("resolve", t, res.elevation, WARM[k % 2])
         t, shot = stopwatch(lambda: shooter.solve({"R": R}, guess={"theta0": 0.12}))

@@ -157,8 +157,8 @@ def test_launch_state_is_ground_speed_along_the_axis():
 
 
 def test_warm_resolve_for_a_new_target_equals_a_cold_solve(launch):
-    launch.elevation(R100)
-    warm = launch.resolve(330.0, height=1.0)
+    first = launch.elevation(R100)
+    warm = launch.resolve(330.0, height=1.0, start=first)
     cold = ProjectileLaunch().elevation(330.0, height=1.0)
     assert warm.success and cold.success
     assert warm.elevation == pytest.approx(cold.elevation, abs=1e-10)     # both to Ipopt tol 1e-8

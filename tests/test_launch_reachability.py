@@ -97,15 +97,14 @@ def test_direct_low_arc_is_checked_to_be_the_low_arc():
     data = launch._data(0.0, None, 0.0)
     target = launch.solver("target", launch.target_intervals(300.0))
     low = launch.elevation(300.0)
-    assert launch._on_low_arc(target, data, 300.0)
-    assert target.last.variables["theta0"] == low.elevation          # the answer is restored
+    assert launch.on_low_arc(target, low.solution, {**data, "R": 300.0})
     high = launch.elevation(300.0, arc="high")
     guess = launch.simulated_guess(high.elevation, data)
     guess.pop("R")
     sol = target.solve({"R": 300.0}, guess=guess, bounds={"theta0": (math.radians(30), math.radians(89))},
                        solver="ipopt")
     assert sol.success and sol.variables["theta0"] > math.radians(75)
-    assert not launch._on_low_arc(target, data, 300.0)
+    assert not launch.on_low_arc(target, sol, {**data, "R": 300.0})
 
 
 def test_above_the_vacuum_apex_in_still_air_is_out_of_reach():

@@ -152,17 +152,19 @@ def test_solution_values_and_final_match_the_trajectory(launch):
 def test_launch_resolve_defaults_to_newton_and_agrees_with_ipopt(launch):
     first = launch.elevation(R100)
     assert first.solution.method == "newton"          # auto: Newton from the vacuum guess (Ipopt if it fails)
-    newton = launch.resolve(315.0, height=0.5)
-    ipopt = launch.resolve(315.0, height=0.5, solver="ipopt")
+    newton = launch.resolve(315.0, height=0.5, start=first)
+    ipopt = launch.resolve(315.0, height=0.5, solver="ipopt", start=first)
     assert newton.solution.method == "newton" and "Newton" in newton.message
     assert ipopt.solution.method == "ipopt" and "Ipopt" in ipopt.message
-    assert degrees(newton.elevation, ipopt.elevation) < 1e-9
-    assert newton.time_of_flight == pytest.approx(ipopt.time_of_flight, abs=1e-10)
+    # both start from `first` (no hidden warm start): Newton converges to a residual of 1e-12, Ipopt stops at
+    # its tol 1e-8, a few 1e-9° from that root
+    assert degrees(newton.elevation, ipopt.elevation) < 1e-8
+    assert newton.time_of_flight == pytest.approx(ipopt.time_of_flight, abs=1e-9)
     assert ProjectileLaunch(solver="ipopt").default_solver == "ipopt"
     with pytest.raises(ProblemError, match="solver must be one of"):
         ProjectileLaunch(solver="fast")
     with pytest.raises(ProblemError, match="solver must be one of"):
-        launch.resolve(R100, solver="fast")
+        launch.resolve(R100, solver="fast", start=first)
 
 
 def test_launch_elevation_with_newton_on_both_arcs(launch):

@@ -292,6 +292,7 @@ def _run_3d(args: argparse.Namespace, out) -> int:
             "height_in": _number(convert(shot.height, "ft", "in")),
             "rifleman_distance_yd": _number(convert(shot.rifleman_distance, "ft", "yd")),
             "compensated_distance_yd": _number(convert(shot.compensated_distance, "ft", "yd")),
+            "compensated_distance_note": shot.message,
             "sight_angle_deg": _number(math.degrees(shot.sight_angle))})
     text = None
     if aim.success:
@@ -310,9 +311,11 @@ def _run_3d(args: argparse.Namespace, out) -> int:
                      ["horizontal distance (rifleman) [yd]", f"{record['rifleman_distance_yd']:.4f}"],
                      ["angle-compensated distance [yd]", "—" if record["compensated_distance_yd"] is None
                       else f"{record['compensated_distance_yd']:.4f}"]]
+
         text = "\n".join([f"bow elevation and azimuth for a target {where} ({args.arc} arc), wind {args.wind:g} "
                            f"ft/s head, {args.crosswind:g} ft/s cross, {args.wind_vertical:g} ft/s up (6-DOF arrow):",
-                           format_table(["quantity", "value"], rows), aim.message])
+                           format_table(["quantity", "value"], rows), aim.message]
+                         + ([shot.message] if shot is not None and record["compensated_distance_yd"] is None else []))
         if out is not None:
             title = (f"arrow at {launch.speed:g} ft/s, θ0 = {record['elevation_deg']:.4f}°, "
                      f"ψ0 = {record['azimuth_deg']:.4f}° ({args.arc} arc)")

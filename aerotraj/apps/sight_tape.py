@@ -19,7 +19,7 @@ from __future__ import annotations
 import argparse
 import math
 
-from ..launch import Launch3D, sight_tape
+from ..launch import Launch3D, mark_distances, sight_tape
 from ..models.wind import Wind
 from ..units import convert
 from ._common import (UsageError, add_output_arguments, finite_float, format_table, make_main, open_output,
@@ -59,16 +59,20 @@ def _distances(args) -> list[float]:
     """The distances of the marks [yd]; bad input raises :class:`UsageError` (exit 2)."""
     if args.stop < args.start:
         raise UsageError(f"--to {args.stop:g} must not be below --from {args.start:g}")
-    count = int(math.floor((args.stop - args.start) / args.step + 1e-9)) + 1
-    if count > MAX_MARKS:
-        raise UsageError(f"{count} marks from --from, --to and --step: at most {MAX_MARKS}; give a larger --step")
+    if (args.stop - args.start) / args.step + 1 > MAX_MARKS + 1:
+        raise UsageError(f"more than {MAX_MARKS} marks from --from, --to and --step: at most {MAX_MARKS}; give a "
+                         f"larger --step")
+    distances = mark_distances(args.start, args.stop, args.step)
+    if len(distances) > MAX_MARKS:
+        raise UsageError(f"{len(distances)} marks from --from, --to and --step: at most {MAX_MARKS}; give a larger "
+                         f"--step")
     if not -90.0 < args.inclination < 90.0:
         raise UsageError(f"--inclination must lie strictly between -90 and 90 degrees, got {args.inclination:g}")
     if args.target_height != 0.0:
         raise UsageError("--target-height does not apply to a sight tape (marks are on level ground or a line "
                          "of sight): leave it out, or use --inclination")
     launch_data(args)                                      # refuses a tailwind that overtakes the arrow
-    return [args.start + k * args.step for k in range(count)]
+    return distances
 
 
 @reports_errors(PROG)

@@ -14,7 +14,7 @@ shots (:func:`inclined_shot`) and sight tapes (:func:`sight_tape`).
 from .aim import AimResult, Launch3D
 from .inclined import InclinedShot, inclined_shot
 from .planar import LaunchResult, ProjectileLaunch, launch_state
-from .sight_tape import SightMark, SightTape, sight_tape
+from .sight_tape import SightMark, SightTape, mark_distances, sight_tape
 
 __all__ = ["ProjectileLaunch", "LaunchResult", "launch_state", "Launch3D", "AimResult", "InclinedShot",
-           "inclined_shot", "SightMark", "SightTape", "sight_tape"]
+           "inclined_shot", "SightMark", "SightTape", "sight_tape", "mark_distances"]

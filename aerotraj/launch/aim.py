@@ -33,9 +33,10 @@ import numpy as np
 from ..models.projectile import ARROW_7_3_4, ProjectileCase
 from ..models.projectile6dof import launch_state_6dof, projectile6dof_model
 from ..models.wind import Wind
-from ..ocp import SOLVERS, OptimalControlProblem, ProblemError, Solution
+from ..ocp import OptimalControlProblem, ProblemError, Solution
 from ..units import convert
-from .planar import BRANCH_STEP, ELEVATION_LIMITS, SMALL_ALPHA, ProjectileLaunch
+from .base import ELEVATION_LIMITS, LaunchSolvers, check_line_of_sight, check_wind, converged, failure
+from .planar import ProjectileLaunch
 
 __all__ = ["Launch3D", "AimResult"]
 
@@ -43,8 +44,6 @@ __all__ = ["Launch3D", "AimResult"]
 AZIMUTH_LIMITS = (math.radians(-60.0), math.radians(60.0))
 #: Sparse linear solver of the Newton steps: CSparse's LU, about twice as fast as QR on these NLPs.
 LINEAR_SOLVER = "csparse"
-#: Upper bound of θ0 in the direct low-arc solve [rad] (as :data:`.planar.DIRECT_LOW_LIMIT`).
-DIRECT_LOW_LIMIT = math.radians(60.0)
 
 
 @dataclass(frozen=True)
@@ -120,7 +119,7 @@ class AimResult:
         return {k: res[k] for k in ("crossrange", "height") if k in res}
 
 
-class Launch3D:
+class Launch3D(LaunchSolvers):
     """Elevation and azimuth of the 6-DOF arrow for targets in a wind: one configuration, many targets.
 
     The configuration (projectile, launch speed, wind) is prepared once: the model and
@@ -146,32 +145,29 @@ class Launch3D:
     def __init__(self, case: ProjectileCase = ARROW_7_3_4, *, wind: Wind | None = None,
                  speed: float | None = None, intervals: int = 6, degree: int = 5, points: str = "legendre",
                  time_intervals: int = 60, solver: str = "auto"):
-        if solver not in SOLVERS:
-            raise ProblemError(f"solver must be one of {', '.join(map(repr, SOLVERS))}, got {solver!r}")
+        super().__init__(intervals=intervals, degree=degree, points=points, time_intervals=time_intervals,
+                         solver=solver, build_options={"linear_solver": LINEAR_SOLVER})
+        if wind is not None and not isinstance(wind, Wind):
+            raise ProblemError(f"wind must be an aerotraj.models.Wind (e.g. Wind(cross=5.0)), got "
+                               f"{type(wind).__name__} {wind!r}")
         self.case = case
         self.wind = wind or Wind()
         self.speed = float(case.V0 if speed is None else speed)
         if not (math.isfinite(self.speed) and self.speed > 0):
             raise ProblemError(f"speed must be a positive launch speed [ft/s], got {speed}")
-        self.default_solver = solver
         self.time_model = projectile6dof_model(case, wind=Wind(profile=self.wind.profile,
                                                                exponent=self.wind.exponent,
                                                                reference_height=self.wind.reference_height,
                                                                launch_height=self.wind.launch_height))
         self.model = self.time_model.with_independent("x_f")
-        self._mesh = dict(intervals=intervals, degree=degree, points=points)
-        self._time_mesh = dict(intervals=time_intervals, degree=degree, points=points)
-        self._solvers: dict = {}
-        self._warm: dict = {}              # NLP key → last good low-arc Solution
-        self._max_range_cache: dict = {}
+        self._max_range_cache: dict = {}   # launch data → maximum range: a function of its key alone
         self._planar: ProjectileLaunch | None = None
 
     def configured(self, *, speed: float | None = None, wind: Wind | None = None) -> "Launch3D":
         """The same projectile, model and built NLPs for another launch speed or wind vector.
 
         The NLPs take the speed and the wind as parameters, so a new configuration costs
-        no rebuild: its first target is a solve from the vacuum guess, later ones warm
-        re-solves.
+        no rebuild.
 
         Parameters
         ----------
@@ -186,7 +182,7 @@ class Launch3D:
         if not (math.isfinite(other.speed) and other.speed > 0):
             raise ProblemError(f"speed must be a positive launch speed [ft/s], got {speed}")
         other.wind = wind or self.wind
-        other._warm, other._max_range_cache = {}, {}
+        other._max_range_cache = {}
         return other
 
     # -- problem statements -----------------------------------------------------------------
@@ -240,31 +236,6 @@ class Launch3D:
         ocp.final("z_f", equals=-H, name="height")
         return ocp
 
-    def solver(self, kind: str, intervals: int | None = None):
-        """The built NLP of :meth:`statement` ``kind`` (built on first use, then reused).
-
-        Parameters
-        ----------
-        kind : str
-            As for :meth:`statement`.
-        intervals : int, optional
-            As for :meth:`statement`.
-        """
-        key = (kind, intervals)
-        if key not in self._solvers:
-            self._solvers[key] = self.statement(kind, intervals).build(linear_solver=LINEAR_SOLVER)
-        return self._solvers[key]
-
-    def target_intervals(self, D: float) -> int:
-        """Intervals of the range-domain NLPs for distance ``D``: ``intervals`` per 100 yd.
-
-        Parameters
-        ----------
-        D : float
-            Horizontal distance [ft].
-        """
-        return self._mesh["intervals"] * max(1, math.ceil(D / 300.0 - 1e-9))
-
     # -- data and guesses ------------------------------------------------------------------
     def _data(self, range, crossrange, height, wind):
         for name, val in (("range", range), ("crossrange", crossrange), ("height", height)):
@@ -279,6 +250,7 @@ class Launch3D:
         c, s = math.cos(chi), math.sin(chi)
         data = {"D": D, "H": float(height), "V0": self.speed,
                 "V_wx": c * V_wx + s * V_wy, "V_wy": -s * V_wx + c * V_wy, "V_wz": V_wz}
+        check_wind(self.speed, (data["V_wx"], data["V_wy"], data["V_wz"]))
         return data, chi
 
     def vacuum_guess(self, theta0: float, D: float) -> dict:
@@ -337,6 +309,8 @@ class Launch3D:
             raise ProblemError(f"arc must be 'low' or 'high', got {arc!r}")
         self._check_profile(wind)
         data, chi = self._data(range, crossrange, height, wind)
+        self.target_intervals(data["D"])                  # refuses a distance beyond the mesh rule's cap
+        check_line_of_sight(data["D"], data["H"], not any(data[n] for n in ("V_wx", "V_wy", "V_wz")))
         target = (float(range), float(crossrange), float(height))
         if self._in_plane(data):
             return self._planar_aim(data, chi, target, arc)
@@ -360,7 +334,7 @@ class Launch3D:
             theta_g = min(theta_g, 0.9 * hi)
             sol = nlp.solve(data, guess=self.vacuum_guess(theta_g, data["D"]),
                             bounds={"theta0": (ELEVATION_LIMITS[0], hi)}, solver="ipopt")
-            if sol.success and hi == ELEVATION_LIMITS[1] and not self._on_low_arc(nlp, sol, data):
+            if converged(sol) and hi == ELEVATION_LIMITS[1] and not self.on_low_arc(nlp, sol, data):
                 return AimResult(False, "no low-arc answer found: the solve converged to the high arc",
                                  math.nan, math.nan, *target, max_range=known)
         else:
@@ -393,29 +367,21 @@ class Launch3D:
                                "may change); make another Launch3D for another profile")
 
     def _direct_low(self, data: dict, chi: float, target: tuple) -> AimResult | None:
-        nlp = self.solver("target", self.target_intervals(data["D"]))
-        key = id(nlp)
-        bounds = {"theta0": (ELEVATION_LIMITS[0], DIRECT_LOW_LIMIT)}
-        method = "newton" if self.default_solver == "auto" else self.default_solver
-        warm = self._warm.get(key)
-        if warm is not None:
-            sol = nlp.solve(data, guess=warm, bounds=bounds, solver=method)
-        else:
-            theta_g = min(ProjectileLaunch.vacuum_elevation(data["D"], self.speed, self.case.g, "low", data["H"]),
-                          0.5 * DIRECT_LOW_LIMIT)
-            sol = nlp.solve(data, guess=self.vacuum_guess(theta_g, data["D"]), bounds=bounds, solver=method)
-        if not sol.success or not sol.variables["theta0"] < DIRECT_LOW_LIMIT or not self._on_low_arc(nlp, sol, data):
-            return None
-        self._warm[key] = sol
-        return self._answer(sol, data, chi, target, "low-arc aim")
+        theta_v = ProjectileLaunch.vacuum_elevation(data["D"], self.speed, self.case.g, "low", data["H"])
+        sol = super()._direct_low(data["D"], data, theta_v, self.default_solver)
+        return None if sol is None else self._answer(sol, data, chi, target, "low-arc aim")
 
-    @staticmethod
-    def _on_low_arc(nlp, sol: Solution, data: dict) -> bool:
-        """``dθ0/dH > 0`` at the answer ``sol`` (a warm Newton re-solve for a raised target; see
-        :meth:`ProjectileLaunch._on_low_arc`); ``sol`` is restored as the NLP's last solution."""
-        raised = nlp.solve({**data, "H": data["H"] + BRANCH_STEP}, guess=sol, solver="newton")
-        nlp.last = sol
-        return raised.success and raised.variables["theta0"] > sol.variables["theta0"]
+    def range_guess(self, theta0: float, params: dict) -> dict:
+        """The range-domain :meth:`vacuum_guess` at ``theta0`` for the NLP data ``params``.
+
+        Parameters
+        ----------
+        theta0 : float
+            Launch elevation [rad].
+        params : dict
+            ``D`` the horizontal distance [ft].
+        """
+        return self.vacuum_guess(theta0, params["D"])
 
     def _high_arc(self, data: dict, known) -> Solution | None:
         """The time-domain high arc, from the planar high arc in the wind along the bearing."""
@@ -475,8 +441,8 @@ class Launch3D:
         for n in ("u", "w", "q", "t", "z_f"):
             guess[n] = (lambda q, y=np.asarray(traj[n]): np.interp(q, x, y))
         sol = nlp.solve(data, guess=guess)
-        if not sol.success:
-            return AimResult(False, f"maximum range: {sol.message}", math.nan, math.nan, *target, solution=sol)
+        if not converged(sol):
+            return AimResult(False, f"maximum range: {failure(sol)}", math.nan, math.nan, *target, solution=sol)
         D = sol.variables["D"]
         res = self._answer(sol, {**data, "D": D}, chi, (D * c, D * s, float(height)), "maximum range")
         res = replace(res, max_range=(D, res.elevation, res.azimuth))
@@ -484,13 +450,10 @@ class Launch3D:
         return res
 
     def _answer(self, sol: Solution, data: dict, chi: float, target: tuple, what: str) -> AimResult:
-        if not sol.success:
-            return AimResult(False, f"{what}: {sol.message}", math.nan, math.nan, *target, solution=sol)
+        if not converged(sol):
+            return AimResult(False, f"{what}: {failure(sol)}", math.nan, math.nan, *target, solution=sol)
         end = sol.final
-        alpha = float(np.max(np.hypot(sol.values("alpha"), sol.values("beta"))))
-        note = "" if alpha <= SMALL_ALPHA else (
-            f"; note: the incidence reaches {math.degrees(alpha):.1f}° on this flight, but 7.3.33–7.3.35 assume "
-            f"small angles: the answer holds for the model, not for a real arrow")
+        note = self.incidence_note(float(np.max(np.hypot(sol.values("alpha"), sol.values("beta")))))
         return AimResult(True, f"{what}: {sol.message}{note}", sol.variables["theta0"],
                          chi + sol.variables["psi0"], *target, time_of_flight=end["t"], speed=end["V"],
                          solution=sol)

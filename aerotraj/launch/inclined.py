@@ -23,7 +23,7 @@ from ..models.wind import Wind
 from ..ocp import ProblemError
 from .aim import AimResult, Launch3D
 
-__all__ = ["InclinedShot", "inclined_shot"]
+__all__ = ["InclinedShot", "inclined_shot", "check_inclination"]
 
 #: Secant iterations and tolerance [rad] of the angle-compensated distance (Ipopt solves to about 1e-10 rad).
 SECANT_STEPS, SECANT_TOL = 30, 1e-9
@@ -46,7 +46,8 @@ class InclinedShot:
     sight_angle : float
         ``θ0 − i``, the angle between the arrow and the line of sight [rad].
     compensated_distance : float
-        Level-ground distance with the same sight angle [ft] (NaN if none).
+        Level-ground distance with the same sight angle [ft] (NaN if none was found: the
+        shot itself stands, and ``message`` says why the figure is unavailable).
     message : str
         How the compensated distance was found, or why not.
     """
@@ -69,6 +70,20 @@ class InclinedShot:
     def rifleman_distance(self) -> float:
         """The horizontal distance ``d cos i`` [ft] (the rifleman's rule)."""
         return self.range
+
+
+def check_inclination(inclination: float) -> None:
+    """Refuse an inclination of a line of sight outside (−90°, 90°) (one check for every launch caller).
+
+    Parameters
+    ----------
+    inclination : float
+        Inclination of the line of sight [rad], positive uphill.
+    """
+    if not (math.isfinite(inclination) and abs(inclination) < 0.5 * math.pi):
+        raise ProblemError(f"inclination must lie strictly between -90° and 90° (it is given in radians: "
+                           f"between -{0.5 * math.pi:.6f} and {0.5 * math.pi:.6f}), got {inclination} rad "
+                           f"= {math.degrees(inclination)}°; use math.radians(degrees)")
 
 
 def inclined_shot(launch: Launch3D, distance: float, inclination: float, *, crossrange: float = 0.0,
@@ -96,9 +111,7 @@ def inclined_shot(launch: Launch3D, distance: float, inclination: float, *, cros
     """
     if not (math.isfinite(distance) and distance > 0):
         raise ProblemError(f"distance must be a positive line-of-sight distance, got {distance} ft")
-    if not (math.isfinite(inclination) and abs(inclination) < 0.5 * math.pi):
-        raise ProblemError(f"inclination must lie strictly between -90° and 90°, got "
-                           f"{math.degrees(inclination)}°")
+    check_inclination(inclination)
     R, H = distance * math.cos(inclination), distance * math.sin(inclination)
     aim = launch.aim(R, crossrange, H, arc=arc, wind=wind)
     if not aim.success:
@@ -116,21 +129,31 @@ def _level_distance(launch: Launch3D, sight: float, start: float, arc: str, wind
         return math.nan, (f"the sight angle {math.degrees(sight):.4f}° is not above the line of sight: no level "
                           f"distance has it")
 
+    class Unavailable(Exception):
+        pass
+
     def miss(D):
-        res = launch.aim(D, 0.0, 0.0, arc=arc, wind=wind)
+        try:
+            res = launch.aim(D, 0.0, 0.0, arc=arc, wind=wind)
+        except ProblemError as err:              # a secant step outside the model (beyond the mesh cap)
+            raise Unavailable(f"the level shot at {D:.6g} ft is refused: {err}") from None
         if not res.success:
-            raise ProblemError(f"angle-compensated distance: the level shot at {D:.6g} ft failed: {res.message}")
+            raise Unavailable(f"the level shot at {D:.6g} ft has no {arc}-arc answer: {res.message}")
         return res.elevation - sight
 
-    a, b = start, start * 1.02
-    fa, fb = miss(a), miss(b)
-    for step in range(SECANT_STEPS):
-        if abs(fb) <= SECANT_TOL:
-            return b, f"secant method, {step} steps"
-        if fb == fa:
-            break
-        a, b, fa = b, max(b - fb * (b - a) / (fb - fa), 1e-3 * start), fb
-        fb = miss(b)
+    try:
+        a, b = start, start * 1.02
+        fa, fb = miss(a), miss(b)
+        for step in range(SECANT_STEPS):
+            if abs(fb) <= SECANT_TOL:
+                return b, f"secant method, {step} steps"
+            if fb == fa:
+                break
+            a, b, fa = b, max(b - fb * (b - a) / (fb - fa), 1e-3 * start), fb
+            fb = miss(b)
+    except Unavailable as why:
+        return math.nan, (f"angle-compensated distance unavailable: no level {arc}-arc shot with the sight angle "
+                          f"{math.degrees(sight):.4f}° was found ({why})")
     if abs(fb) <= SECANT_TOL:
         return b, f"secant method, {SECANT_STEPS} steps"
     return math.nan, f"the secant method did not converge (last miss {math.degrees(fb):.3g}°)"

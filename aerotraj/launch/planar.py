@@ -30,23 +30,14 @@ import numpy as np
 
 from .. import frames
 from ..models.projectile import ARROW_7_3_4, ProjectileCase
-from ..ocp import SOLVERS, OptimalControlProblem, ProblemError, Solution
+from ..ocp import OptimalControlProblem, ProblemError, Solution
 from ..units import convert
+from .base import ELEVATION_LIMITS, LaunchSolvers, check_line_of_sight, check_wind, converged, failure
 
 __all__ = ["ProjectileLaunch", "LaunchResult", "launch_state"]
 
-#: Elevation limits of a launch [rad]: the range-domain equations need θ0 inside (−90°, 90°).
-ELEVATION_LIMITS = (math.radians(-80.0), math.radians(89.5))
-#: The span the target mesh is sized for [ft] (100 yd); longer ranges get proportionally more intervals.
-TARGET_SPAN = 300.0
-#: Largest angle of attack [rad] the small-angle projectile model (7.3.34, α ≈ w/u) is trusted to.
-SMALL_ALPHA = math.radians(15.0)
-#: Launch angles [deg] of the flights that start the maximum-range NLP when its warm start fails.
+#: Launch angles [deg] of the flights that start the maximum-range NLP.
 SCAN_DEGREES = (5.0, 15.0, 25.0, 35.0, 45.0, 55.0, 65.0, 75.0, 85.0)
-#: Upper bound [rad] of θ0 in the direct low-arc solve (above it, the arcs are parted by the envelope).
-DIRECT_LOW_LIMIT = math.radians(60.0)
-#: Raise of the target [ft] by which the low arc is told from the high one (dθ0/dH > 0 on the low arc).
-BRANCH_STEP = 1e-3
 
 
 def launch_state(V0, theta0, V_wx=0.0, V_wz=0.0) -> dict:
@@ -121,7 +112,7 @@ class LaunchResult:
         return self.solution.verify().final_residuals["height"]
 
 
-class ProjectileLaunch:
+class ProjectileLaunch(LaunchSolvers):
     """Launch-angle problems of a projectile, built once and re-solved.
 
     Parameters
@@ -152,20 +143,13 @@ class ProjectileLaunch:
     def __init__(self, case: ProjectileCase = ARROW_7_3_4, *, intervals: int = 6, degree: int = 5,
                  points: str = "legendre", range_intervals: int = 16, time_intervals: int = 60,
                  ipopt: dict | None = None, solver: str = "auto"):
-        if solver not in SOLVERS:
-            raise ProblemError(f"solver must be one of {', '.join(map(repr, SOLVERS))}, got {solver!r}")
-        self.default_solver = solver
+        super().__init__(intervals=intervals, degree=degree, points=points, time_intervals=time_intervals,
+                         solver=solver, build_options={"ipopt": ipopt})
         self.case = case
         self.time_model = case.model()
         self.model = self.time_model.with_independent("x_f")
-        self._mesh = dict(intervals=intervals, degree=degree, points=points)
         self._range_mesh = dict(intervals=range_intervals, degree=degree, points=points)
-        self._time_mesh = dict(intervals=time_intervals, degree=degree, points=points)
-        self._ipopt = ipopt
-        self._solvers: dict = {}
-        self._max_range_cache: dict = {}
-        self._warm_config: dict = {}       # target NLP → (V0, V_wx) of its last low-arc answer
-        self._last = None
+        self._max_range_cache: dict = {}   # launch data → maximum range: a function of its key alone
 
     # -- the problem statements --------------------------------------------------------
     def _common(self, ocp: OptimalControlProblem):
@@ -221,31 +205,6 @@ class ProjectileLaunch:
         else:
             ocp.final("z_f", equals=-H, name="height")
         return ocp
-
-    def solver(self, kind: str, intervals: int | None = None):
-        """The built NLP of :meth:`statement` ``kind`` (built on first use, then reused).
-
-        Parameters
-        ----------
-        kind : {"target", "target_time", "max_range", "max_height"}
-            Which problem (see :meth:`statement`).
-        intervals : int, optional
-            Mesh intervals instead of the default for that problem.
-        """
-        key = (kind, intervals)
-        if key not in self._solvers:
-            self._solvers[key] = self.statement(kind, intervals).build(ipopt=self._ipopt)
-        return self._solvers[key]
-
-    def target_intervals(self, R: float) -> int:
-        """Intervals of the range-domain target NLP for range ``R``: ``intervals`` per 100 yd.
-
-        Parameters
-        ----------
-        R : float
-            Target range [ft].
-        """
-        return self._mesh["intervals"] * max(1, math.ceil(R / TARGET_SPAN - 1e-9))
 
     # -- guesses ---------------------------------------------------------------------------
     def vacuum_guess(self, theta0: float, V0: float, wind: float = 0.0, along: str = "x_f") -> dict:
@@ -409,14 +368,15 @@ class ProjectileLaunch:
                 raise ProblemError(f"{name} must be finite, got {val}")
         if not V0 > 0:
             raise ProblemError(f"speed must be positive, got {V0} ft/s")
+        check_wind(V0, (-float(wind), 0.0, 0.0))
         return {"H": float(height), "V0": V0, "V_wx": -float(wind)}
 
     def max_range(self, *, height: float = 0.0, speed: float | None = None, wind: float = 0.0) -> LaunchResult:
         """Launch angle of maximum range at a target height (level ground for ``height = 0``).
 
-        The NLP starts from the last maximum-range solution (a warm start); if that fails,
-        from the longest of the flights of :meth:`scan`, and if that fails too, from the
-        next longest. A result with ``success=False`` says only that the optimum was not
+        The NLP starts from the longest of the flights of :meth:`scan` (a start computed
+        from the arguments alone), and if that fails, from the next longest; the answer is
+        kept for the same data, so a repeated call returns it without a solve. A result with ``success=False`` says only that the optimum was not
         found: its message gives the longest scanned flight, a lower bound of the range.
 
         Parameters
@@ -433,24 +393,22 @@ class ProjectileLaunch:
         if key in self._max_range_cache:
             return self._max_range_cache[key]
         solver = self.solver("max_range")
-        sol = solver.solve(data) if solver.last is not None and solver.last.success else None
-        if sol is None or not sol.success:                       # no (or a poor) warm start: simulate
-            flights = self.scan(data)
-            if not flights:
-                return LaunchResult(False, f"the target height {data['H']:.4g} ft is out of reach: no launch "
-                                           f"from {SCAN_DEGREES[0]:g}° to {SCAN_DEGREES[-1]:g}° at "
-                                           f"{data['V0']:.4g} ft/s comes down through it",
-                                    math.nan, math.nan, data["H"])
-            for theta0, landing in sorted(flights, key=lambda f: -f[1])[:2]:   # the two longest flights
-                sol = solver.solve(data, guess=self.simulated_guess(theta0, data))
-                if sol.success and sol.variables["R"] >= landing * (1.0 - 1e-9):
-                    break
-            else:
-                theta0, landing = max(flights, key=lambda f: f[1])
-                return LaunchResult(False, f"maximum range: the NLP did not converge ({sol.message}); the "
-                                           f"longest flight scanned lands {convert(landing, 'ft', 'yd'):.2f} yd "
-                                           f"downrange (θ0 = {math.degrees(theta0):.1f}°), a lower bound",
-                                    math.nan, math.nan, data["H"], solution=sol)
+        flights = self.scan(data)
+        if not flights:
+            return LaunchResult(False, f"the target height {data['H']:.4g} ft is out of reach: no launch "
+                                       f"from {SCAN_DEGREES[0]:g}° to {SCAN_DEGREES[-1]:g}° at "
+                                       f"{data['V0']:.4g} ft/s comes down through it",
+                                math.nan, math.nan, data["H"])
+        for theta0, landing in sorted(flights, key=lambda f: -f[1])[:2]:   # the two longest flights
+            sol = solver.solve(data, guess=self.simulated_guess(theta0, data))
+            if converged(sol) and sol.variables["R"] >= landing * (1.0 - 1e-9):
+                break
+        else:
+            theta0, landing = max(flights, key=lambda f: f[1])
+            return LaunchResult(False, f"maximum range: the NLP did not converge ({failure(sol)}); the "
+                                       f"longest flight scanned lands {convert(landing, 'ft', 'yd'):.2f} yd "
+                                       f"downrange (θ0 = {math.degrees(theta0):.1f}°), a lower bound",
+                                math.nan, math.nan, data["H"], solution=sol)
         result = self._answer(sol, data, sol.variables["R"], what="maximum range")
         if result.success:
             result = replace(result, max_range=(result.range, result.elevation))
@@ -479,9 +437,8 @@ class ProjectileLaunch:
                   arc: str = "low", solver: str | None = None) -> LaunchResult:
         """Launch elevation that puts the projectile at ``height`` at ``range``.
 
-        The low arc is first solved directly: from the last low-arc answer of the same
-        launch configuration (speed and wind: a warm re-solve) or from the vacuum
-        elevation, then checked to lie on the low arc (raising the target raises θ0,
+        The low arc is first solved directly from the vacuum flight (a start computed from
+        the arguments alone: the answer does not depend on earlier calls), then checked to lie on the low arc (raising the target raises θ0,
         ``dθ0/dH > 0``). Only when that fails, and always for the high arc, the maximum
         range and the envelope angle at ``range`` are computed (and cached) to bound
         the arc. A target is reported unreachable only when that is proven: beyond a
@@ -513,10 +470,11 @@ class ProjectileLaunch:
         """
         if arc not in ("low", "high"):
             raise ProblemError(f"arc must be 'low' or 'high', got {arc!r}")
-        method = self._solver(solver)
+        method = self._chosen(solver)
         if not (math.isfinite(range) and range > 0):
             raise ProblemError(f"range must be a positive distance, got {range} ft")
         data = self._data(height, speed, wind)
+        self.target_intervals(range)                      # refuses a distance beyond the mesh rule's cap
         apex = data["V0"] ** 2 / (2.0 * self.case.g)
         if data["V_wx"] == 0.0 and data["H"] > apex:
             # in still air the aerodynamic force never adds energy (X u + Z w <= 0 for u > 0, 7.3.35), so no
@@ -525,6 +483,7 @@ class ProjectileLaunch:
                                        f"above the apex of a vertical launch in vacuum, V0²/2g = "
                                        f"{convert(apex, 'ft', 'in'):.4g} in, which drag only lowers",
                                 math.nan, range, height)
+        check_line_of_sight(range, data["H"], data["V_wx"] == 0.0)
         if arc == "low":
             direct = self._direct_low_arc(float(range), data, method)
             if direct is not None:
@@ -544,12 +503,15 @@ class ProjectileLaunch:
                                        f"point any launch reaches there, {convert(envelope[1], 'ft', 'in'):.4g} in "
                                        f"(at θ0 = {math.degrees(envelope[0]):.4f}°)", math.nan, range, height,
                                 max_range=known)
-        separator = envelope[0] if envelope is not None else (known[1] if known is not None else None)
+        # without the envelope, the maximum-range angle parts the arcs only on level ground or below it (and
+        # bounds the high arc's search from below); above it the low arc may lie above that angle
+        separator = envelope[0] if envelope is not None else (
+            known[1] if known is not None and (data["H"] <= 0.0 or arc == "high") else None)
         lo, hi = ELEVATION_LIMITS
         if separator is not None:
             lo, hi = (lo, separator) if arc == "low" else (separator, hi)
         if arc == "low":
-            margin = 0.1 * (hi - lo)
+            margin = 0.1 * (hi - lo) if separator is not None else math.radians(0.5)
             theta_g = self.vacuum_elevation(range, data["V0"], self.case.g, arc, data["H"])
             theta_g = min(max(theta_g, lo + margin), hi - margin)
             target = self.solver("target", self.target_intervals(range))
@@ -560,54 +522,39 @@ class ProjectileLaunch:
             if guess is None:
                 return LaunchResult(False, f"no high-arc flight comes down to the target height "
                                            f"{data['H']:.4g} ft", math.nan, range, height, max_range=known)
-        self._last = (target, (lo, hi))
         sol = target.solve({**data, "R": float(range)}, guess=guess, bounds={"theta0": (lo, hi)}, solver=method)
         result = replace(self._answer(sol, data, float(range), what=f"{arc}-arc elevation"), max_range=known)
         if not result.success and known is None:
             result = replace(result, message=f"{result.message}; reachability is not proven either way (the "
                                              f"maximum-range check did not converge: {best.message})")
-        if result.success and separator is None and self._on_low_arc(target, data, float(range)) != (arc == "low"):
+        if result.success and separator is None and self.on_low_arc(target, sol, {**data, "R": float(range)}) != (
+                arc == "low"):
             result = replace(result, success=False, elevation=math.nan,
                              message=f"no {arc}-arc answer found: the solve converged to the other arc and the "
                                      f"maximum-range and envelope checks did not converge ({best.message})")
         return result
 
     def _direct_low_arc(self, R: float, data: dict, method: str) -> LaunchResult | None:
-        """The low arc solved directly (warm from this configuration's last answer); None if not."""
-        target = self.solver("target", self.target_intervals(R))
-        config = (data["V0"], data["V_wx"])
-        bounds = (ELEVATION_LIMITS[0], DIRECT_LOW_LIMIT)
-        first = "newton" if method == "auto" else method
-        if target.last is not None and self._warm_config.get(id(target)) == config:
-            sol = target.solve({**data, "R": R}, bounds={"theta0": bounds}, solver=first)
-        else:
-            theta_g = min(self.vacuum_elevation(R, data["V0"], self.case.g, "low", data["H"]), 0.5 * DIRECT_LOW_LIMIT)
-            sol = target.solve({**data, "R": R}, guess=self.vacuum_guess(theta_g, data["V0"], -data["V_wx"]),
-                               bounds={"theta0": bounds}, solver=first)
-        self._warm_config[id(target)] = config if sol.success else None
-        if not sol.success or not (bounds[0] < sol.variables["theta0"] < bounds[1]):
+        """The low arc solved directly from the vacuum guess (:meth:`LaunchSolvers._direct_low`); None if not."""
+        theta_v = self.vacuum_elevation(R, data["V0"], self.case.g, "low", data["H"])
+        sol = self._direct_low(R, {**data, "R": R}, theta_v, method)
+        if sol is None:
             return None
-        result = self._answer(sol, data, R, what="low-arc elevation")
-        if not self._on_low_arc(target, data, R):
-            self._warm_config[id(target)] = None
-            return None
-        self._last = (target, bounds)
-        key = tuple(sorted(data.items()))
-        cached = self._max_range_cache.get(key)
-        return replace(result, max_range=cached.max_range if cached is not None else None)
+        cached = self._max_range_cache.get(tuple(sorted(data.items())))
+        return replace(self._answer(sol, data, R, what="low-arc elevation"),
+                       max_range=cached.max_range if cached is not None else None)
 
-    def _on_low_arc(self, target, data: dict, R: float) -> bool:
-        """Whether the target NLP's last answer is the low arc: ``dθ0/dH > 0`` there.
+    def range_guess(self, theta0: float, params: dict) -> dict:
+        """The range-domain :meth:`vacuum_guess` at ``theta0`` for the NLP data ``params``.
 
-        One warm Newton re-solve for the target raised by :data:`BRANCH_STEP`; on the low
-        arc a higher target needs a higher launch, on the high arc a lower one. The
-        answer itself is then restored as the NLP's last solution.
+        Parameters
+        ----------
+        theta0 : float
+            Launch elevation [rad].
+        params : dict
+            ``V0`` launch speed, ``V_wx`` wind [ft/s].
         """
-        answer = target.last
-        theta = answer.variables["theta0"]
-        raised = target.solve({**data, "R": R, "H": data["H"] + BRANCH_STEP}, solver="newton")
-        target.last = answer
-        return raised.success and raised.variables["theta0"] > theta
+        return self.vacuum_guess(theta0, params["V0"], -params["V_wx"])
 
     def envelope(self, range: float, *, speed: float | None = None, wind: float = 0.0
                  ) -> tuple[float, float] | None:
@@ -628,44 +575,37 @@ class ProjectileLaunch:
         solver = self.solver("max_height", self.target_intervals(range))
         theta_g = min(math.atan(data["V0"] ** 2 / (self.case.g * range)), math.radians(85.0))   # vacuum
         sol = solver.solve({**data, "R": float(range)}, guess=self.vacuum_guess(theta_g, data["V0"]))
-        return (sol.variables["theta0"], -sol.final_state["z_f"]) if sol.success else None
+        return (sol.variables["theta0"], -sol.final_state["z_f"]) if converged(sol) else None
 
-    def resolve(self, range: float, *, height: float = 0.0, speed: float | None = None,
+    def resolve(self, range: float, *, start: LaunchResult, height: float = 0.0, speed: float | None = None,
                 wind: float = 0.0, solver: str | None = None) -> LaunchResult:
-        """Re-solve the target NLP warm-started from its last solution (same arc bounds).
+        """Re-solve the target NLP of ``start`` from its solution (same mesh, θ0 within the limits).
 
-        The parametric re-solve: no rebuild, no maximum-range check; use after
-        :meth:`elevation` for nearby targets (the mesh stays that of the last
-        :meth:`elevation`).
+        The parametric re-solve, warm only from what the caller passes: no rebuild, no
+        maximum-range check, no arc check; use after :meth:`elevation` for nearby targets
+        (the mesh stays that of ``start``).
 
         Parameters
         ----------
         range, height, speed, wind, solver
             As for :meth:`elevation`.
+        start : LaunchResult
+            A solved answer of this object's :meth:`elevation` to start from.
         """
-        method = self._solver(solver)
-        if self._last is None:
-            raise ProblemError("resolve() needs a previous elevation() solve to start from")
-        target, bounds = self._last
+        method = self._chosen(solver)
+        if not isinstance(start, LaunchResult) or start.solution is None or not start.success:
+            raise ProblemError("start must be a successful LaunchResult of elevation() to re-solve from")
+        target = start.solution.solver
         data = self._data(height, speed, wind)
-        sol = target.solve({**data, "R": float(range)}, bounds={"theta0": bounds}, solver=method)
+        sol = target.solve({**data, "R": float(range)}, guess=start.solution,
+                           solver="newton" if method == "auto" else method)
         return self._answer(sol, data, float(range), what="elevation")
 
-    def _solver(self, solver: str | None) -> str:
-        if solver is None:
-            return self.default_solver
-        if solver not in SOLVERS:
-            raise ProblemError(f"solver must be one of {', '.join(map(repr, SOLVERS))}, got {solver!r}")
-        return solver
-
     def _answer(self, sol: Solution, data: dict, R: float, what: str) -> LaunchResult:
-        if not sol.success:
-            return LaunchResult(False, f"{what}: {sol.message}", math.nan, R, data["H"], solution=sol)
+        if not converged(sol):
+            return LaunchResult(False, f"{what}: {failure(sol)}", math.nan, R, data["H"], solution=sol)
         end = sol.final
-        alpha = float(np.max(np.abs(sol.values("alpha"))))
-        note = "" if alpha <= SMALL_ALPHA else (
-            f"; note: |α| reaches {math.degrees(alpha):.1f}° on this flight, but 7.3.33–7.3.35 assume a small "
-            f"angle of attack: the answer holds for the model, not for a real arrow")
+        note = self.incidence_note(float(np.max(np.abs(sol.values("alpha")))))
         return LaunchResult(True, f"{what}: {sol.message}{note}", sol.variables["theta0"], R, data["H"],
                             time_of_flight=end["t"], speed=end["V"], theta=end["theta"], alpha=end["alpha"],
                             solution=sol)

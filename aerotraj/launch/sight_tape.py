@@ -14,8 +14,9 @@ from dataclasses import dataclass
 from ..ocp import ProblemError
 from ..units import convert
 from .aim import AimResult, Launch3D
+from .inclined import check_inclination
 
-__all__ = ["SightMark", "SightTape", "sight_tape"]
+__all__ = ["SightMark", "SightTape", "sight_tape", "mark_distances"]
 
 
 @dataclass(frozen=True)
@@ -84,6 +85,28 @@ class SightTape:
                  fmt(r["gap_deg"], ".6f"), fmt(r["time_of_flight_s"], ".4f")] for r in self.records()]
 
 
+def mark_distances(start: float, stop: float, step: float) -> list[float]:
+    """The distances of the marks ``start, start + step, …`` up to ``stop`` (kept when reached to rounding).
+
+    The count is ``floor((stop − start)/step) + 1`` with a relative allowance of 1e-9, so
+    that a quotient such as ``(0.7 − 0.1)/0.1 = 5.999…`` keeps its last mark.
+
+    Parameters
+    ----------
+    start, stop, step : float
+        First and last distance and the spacing, in any one unit (``step > 0``, ``stop ≥ start``).
+    """
+    for name, value in (("start", start), ("stop", stop), ("step", step)):
+        if not math.isfinite(value):
+            raise ProblemError(f"{name} must be finite, got {value}")
+    if not step > 0:
+        raise ProblemError(f"step must be positive, got {step}")
+    if stop < start:
+        raise ProblemError(f"stop {stop:g} must not be below start {start:g}")
+    count = int(math.floor((stop - start) / step * (1.0 + 1e-9) + 1e-9)) + 1
+    return [start + k * step for k in range(count)]
+
+
 def sight_tape(launch: Launch3D, distances, *, inclination: float = 0.0, arc: str = "low",
                progress=None) -> SightTape:
     """Sight marks of a launch configuration for a list of distances.
@@ -107,6 +130,7 @@ def sight_tape(launch: Launch3D, distances, *, inclination: float = 0.0, arc: st
     SightTape
         A mark that could not be solved has NaN figures and its aim's message.
     """
+    check_inclination(inclination)
     distances = [float(d) for d in distances]
     if not distances:
         raise ProblemError("distances: give at least one distance")

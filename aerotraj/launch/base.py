@@ -1,0 +1,277 @@
+"""What the planar and the 3-D launch share: limits, the mesh rule, solver reuse, arc checks.
+
+Both :class:`~aerotraj.launch.ProjectileLaunch` (7.3.35 in the vertical plane) and
+:class:`~aerotraj.launch.Launch3D` (the six-degree-of-freedom arrow) pose the same
+questions with the same statements — a square range-domain target NLP (7.3.37: span
+``0 → D``, final height ``z_f = −H``), its time-domain twin for the steep high arc, and a
+maximum-range NLP — and answer them the same way:
+
+* the NLPs are built once per kind and mesh and re-solved for new data; a solve starts
+  from a guess computed from its arguments alone (the vacuum flight, 7.3.36 without
+  drag), never from an earlier answer unless the caller passes one, so an answer does
+  not depend on what ran before;
+* the range-domain mesh has ``intervals`` per 100 yd of distance, capped at
+  :data:`MAX_SPANS` hundred-yard spans;
+* a solve is an answer only when its solver says it converged (Newton, or Ipopt's
+  ``Solve_Succeeded``/``Solved_To_Acceptable_Level``: a ``Feasible_Point_Found`` is not
+  a converged root and may sit beyond the maximum range);
+* the low arc is told from the high one by ``dθ0/dH > 0`` (raising the target raises
+  the low-arc launch and lowers the high-arc one);
+* requests outside the model are refused before any solver call: a wind at least as
+  fast as the arrow (7.3.33–7.3.35 assume a small incidence), a line of sight above the
+  elevation limit in still air (every flight runs below its launch line, and the
+  range-domain equations divide by ``dx_f/dt``, which vanishes at 90°).
+"""
+
+from __future__ import annotations
+
+import math
+
+from ..ocp import SOLVERS, ProblemError, Solution
+
+__all__ = ["LaunchSolvers", "ELEVATION_LIMITS", "TARGET_SPAN", "MAX_SPANS", "SMALL_ALPHA", "DIRECT_LOW_LIMIT",
+           "BRANCH_STEP", "CONVERGED", "converged", "check_wind", "check_line_of_sight", "limit_note"]
+
+#: Elevation limits of a launch [rad]: the range-domain equations (7.3.37) need θ0 inside (−90°, 90°).
+ELEVATION_LIMITS = (math.radians(-89.5), math.radians(89.5))
+#: The span [ft] (100 yd) the target mesh is sized for; longer distances get proportionally more intervals.
+TARGET_SPAN = 300.0
+#: Most 100-yd spans a target mesh may have (30 000 ft: far beyond any arrow's reach, a bound on memory).
+MAX_SPANS = 100
+#: Largest incidence [rad] the small-angle projectile model (7.3.34, α ≈ w/u) is trusted to.
+SMALL_ALPHA = math.radians(15.0)
+#: Upper bound [rad] of θ0 in the direct low-arc solve (above it, the arcs are parted by the envelope).
+DIRECT_LOW_LIMIT = math.radians(60.0)
+#: Raise of the target [ft] by which the low arc is told from the high one (dθ0/dH > 0 on the low arc).
+BRANCH_STEP = 1e-3
+#: Ipopt statuses that are a converged answer (Newton's converged roots report the first).
+CONVERGED = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
+
+
+def converged(sol: Solution) -> bool:
+    """Whether ``sol`` is a converged answer: successful and of a status in :data:`CONVERGED`.
+
+    Parameters
+    ----------
+    sol : Solution
+        A solve of a launch NLP.
+    """
+    return bool(sol.success) and sol.status in CONVERGED
+
+
+def failure(sol: Solution) -> str:
+    """Why ``sol`` is no answer: its message, with Ipopt's unconverged statuses and the elevation limits named.
+
+    Parameters
+    ----------
+    sol : Solution
+        A solve that :func:`converged` refuses.
+    """
+    text = sol.message
+    if sol.success:                           # reported successful, but not a converged status
+        text = (f"Ipopt stopped at {sol.status} after {sol.iterations} iterations: a feasible point, not a "
+                f"converged answer (near the maximum range it may lie beyond it)")
+    return text + limit_note(sol.variables.get("theta0", math.nan))
+
+
+def limit_note(theta0: float) -> str:
+    """A note naming the elevation limit when ``theta0`` [rad] sits on it (empty otherwise).
+
+    Parameters
+    ----------
+    theta0 : float
+        Launch elevation of a solve's last iterate [rad].
+    """
+    for limit in ELEVATION_LIMITS:
+        if abs(theta0 - limit) < 1e-6:
+            return (f"; the launch elevation ran into the model's limit {math.degrees(limit):g}° (the "
+                    f"range-domain equations 7.3.37 hold only for |θ0| < 90°): the answer, if any, lies outside "
+                    f"the model")
+    return ""
+
+
+def check_wind(speed: float, vector) -> None:
+    """Refuse a wind that overtakes the arrow or blows across it at least as fast: outside the model.
+
+    The arrow leaves the bow at ``speed`` along its axis relative to the ground (7.3.36),
+    so its airspeed along the axis of a level launch is ``speed − V_wx``: a tailwind
+    ``V_wx ≥ speed`` overtakes it (the air meets it from behind), and a wind across the
+    shot ``|(V_wy, V_wz)| ≥ speed`` meets it at 45° or more; 7.3.33–7.3.35 describe an
+    arrow flying nose-first at a small incidence. A headwind of any strength is inside.
+
+    Parameters
+    ----------
+    speed : float
+        Launch speed relative to the ground [ft/s].
+    vector : sequence of float
+        Wind vector ``(V_wx, V_wy, V_wz)`` in the frame of the shot (x_f toward the target) [ft/s].
+    """
+    V_wx, V_wy, V_wz = (float(v) for v in vector)
+    across = math.hypot(V_wy, V_wz)
+    if not V_wx < speed:
+        raise ProblemError(f"wind: a tailwind of {V_wx:.6g} ft/s overtakes the arrow launched at {speed:.6g} ft/s "
+                           f"(outside the model: 7.3.33-7.3.35 describe an arrow flying nose-first through the "
+                           f"air); give a tailwind below the launch speed or a faster launch")
+    if not across < speed:
+        raise ProblemError(f"wind: {across:.6g} ft/s across the shot is at least the launch speed {speed:.6g} ft/s, "
+                           f"outside the model: the arrow would meet the air at 45° or more, but 7.3.33-7.3.35 "
+                           f"assume a small incidence; give a crosswind and vertical wind below the launch speed")
+
+
+def check_line_of_sight(D: float, H: float, still_air: bool) -> None:
+    """Refuse, in still air, a target above the elevation limit: outside the model.
+
+    Gravity bends every flight below its launch line (dθ/dt = −g cos θ / V, 7.3.35), so a
+    target at the line-of-sight elevation ``atan2(H, D)`` needs θ0 above it.
+
+    Parameters
+    ----------
+    D, H : float
+        Horizontal distance and height of the target [ft].
+    still_air : bool
+        No wind (in a wind the argument does not hold, and nothing is refused).
+    """
+    sight = math.atan2(H, D)
+    if still_air and sight >= ELEVATION_LIMITS[1]:
+        raise ProblemError(f"the target lies {math.degrees(sight):.4g}° above the horizontal, outside the model: "
+                           f"every flight runs below its launch line, so it needs θ0 above the "
+                           f"{math.degrees(ELEVATION_LIMITS[1]):g}° elevation limit of the range-domain equations "
+                           f"(7.3.37 hold only for |θ0| < 90°)")
+
+
+class LaunchSolvers:
+    """The launch NLPs of one projectile, built on first use and re-solved (the shared skeleton).
+
+    Subclasses give :meth:`statement` (the problem of each kind) and ``build_options``;
+    this class keeps the built solvers — never an answer — and applies the mesh rule,
+    the solver choice and the arc check.
+
+    Parameters
+    ----------
+    intervals, degree, points
+        Collocation mesh of the range-domain target NLP per 100 yd (see
+        :class:`~aerotraj.ocp.OptimalControlProblem`).
+    time_intervals : int
+        Intervals of the time-domain (high-arc) NLP.
+    solver : {"auto", "ipopt", "newton"}
+        Default solver of the square target NLPs.
+    build_options : dict, optional
+        Options of :meth:`OptimalControlProblem.build`.
+    """
+
+    def __init__(self, *, intervals: int, degree: int, points: str, time_intervals: int, solver: str,
+                 build_options: dict | None = None):
+        self.default_solver = self._method(solver, "solver")
+        self._mesh = dict(intervals=intervals, degree=degree, points=points)
+        self._time_mesh = dict(intervals=time_intervals, degree=degree, points=points)
+        self._build_options = dict(build_options or {})
+        self._solvers: dict = {}
+
+    def statement(self, kind: str, intervals: int | None = None):
+        """The problem statement of ``kind`` (a subclass gives it).
+
+        Parameters
+        ----------
+        kind : str
+            Which problem.
+        intervals : int, optional
+            Mesh intervals instead of the default for that problem.
+        """
+        raise NotImplementedError
+
+    def solver(self, kind: str, intervals: int | None = None):
+        """The built NLP of :meth:`statement` ``kind`` (built on first use, then reused).
+
+        Parameters
+        ----------
+        kind : str
+            Which problem (see :meth:`statement`).
+        intervals : int, optional
+            Mesh intervals instead of the default for that problem.
+        """
+        key = (kind, intervals)
+        if key not in self._solvers:
+            self._solvers[key] = self.statement(kind, intervals).build(**self._build_options)
+        return self._solvers[key]
+
+    def target_intervals(self, D: float) -> int:
+        """Intervals of the range-domain NLPs for distance ``D``: ``intervals`` per 100 yd (at most :data:`MAX_SPANS`).
+
+        Parameters
+        ----------
+        D : float
+            Horizontal distance of the target [ft].
+        """
+        spans = max(1, math.ceil(D / TARGET_SPAN - 1e-9))
+        if spans > MAX_SPANS:
+            raise ProblemError(f"distance {D:.6g} ft is beyond the largest span a launch mesh is sized for, "
+                               f"{MAX_SPANS * TARGET_SPAN:g} ft ({MAX_SPANS} × 100 yd): far beyond any "
+                               f"arrow's reach; give a nearer target")
+        return self._mesh["intervals"] * spans
+
+    @staticmethod
+    def _method(solver: str | None, name: str = "solver") -> str:
+        if solver not in SOLVERS:
+            raise ProblemError(f"{name} must be one of {', '.join(map(repr, SOLVERS))}, got {solver!r}")
+        return solver
+
+    def _chosen(self, solver: str | None) -> str:
+        return self.default_solver if solver is None else self._method(solver)
+
+    def _direct_low(self, D: float, params: dict, theta_vacuum: float, method: str) -> Solution | None:
+        """The low arc solved directly from the vacuum guess, bounded by :data:`DIRECT_LOW_LIMIT`; None if not."""
+        nlp = self.solver("target", self.target_intervals(D))
+        bounds = {"theta0": (ELEVATION_LIMITS[0], DIRECT_LOW_LIMIT)}
+        theta_g = min(theta_vacuum, 0.5 * DIRECT_LOW_LIMIT)
+        sol = nlp.solve(params, guess=self.range_guess(theta_g, params), bounds=bounds,
+                        solver="newton" if method == "auto" else method)
+        if not converged(sol) or not sol.variables["theta0"] < DIRECT_LOW_LIMIT or not self.on_low_arc(
+                nlp, sol, params):
+            return None
+        return sol
+
+    def range_guess(self, theta0: float, params: dict) -> dict:
+        """The range-domain vacuum guess at ``theta0`` for the data ``params`` (a subclass gives it).
+
+        Parameters
+        ----------
+        theta0 : float
+            Launch elevation [rad].
+        params : dict
+            The NLP's data.
+        """
+        raise NotImplementedError
+
+    @staticmethod
+    def on_low_arc(nlp, sol: Solution, params: dict) -> bool:
+        """Whether ``sol`` is the low arc: ``dθ0/dH > 0`` there.
+
+        One Newton re-solve, started from ``sol``, for the target raised by
+        :data:`BRANCH_STEP`: on the low arc a higher target needs a higher launch, on the
+        high arc a lower one. Nothing of the re-solve is kept.
+
+        Parameters
+        ----------
+        nlp : CollocationSolver
+            The target NLP ``sol`` solves.
+        sol : Solution
+            The answer to check.
+        params : dict
+            Its data (``H`` the target height [ft]).
+        """
+        raised = nlp.solve({**params, "H": params["H"] + BRANCH_STEP}, guess=sol, solver="newton")
+        return converged(raised) and raised.variables["theta0"] > sol.variables["theta0"]
+
+    @staticmethod
+    def incidence_note(incidence: float) -> str:
+        """The note of an answer whose largest incidence [rad] exceeds :data:`SMALL_ALPHA` (empty otherwise).
+
+        Parameters
+        ----------
+        incidence : float
+            Largest angle of attack (or total incidence) along the flight [rad].
+        """
+        if incidence <= SMALL_ALPHA:
+            return ""
+        return (f"; note: the incidence reaches {math.degrees(incidence):.1f}° on this flight, but 7.3.33–7.3.35 "
+                f"assume small angles: the answer holds for the model, not for a real arrow")
