@@ -160,7 +160,6 @@ class Launch3D(LaunchSolvers):
                                                                reference_height=self.wind.reference_height,
                                                                launch_height=self.wind.launch_height))
         self.model = self.time_model.with_independent("x_f")
-        self._max_range_cache: dict = {}   # launch data → maximum range: a function of its key alone
         self._planar: ProjectileLaunch | None = None
 
     def configured(self, *, speed: float | None = None, wind: Wind | None = None) -> "Launch3D":
@@ -182,7 +181,7 @@ class Launch3D(LaunchSolvers):
         if not (math.isfinite(other.speed) and other.speed > 0):
             raise ProblemError(f"speed must be a positive launch speed [ft/s], got {speed}")
         other.wind = wind or self.wind
-        other._max_range_cache = {}
+        other._remembered = {}
         return other
 
     # -- problem statements -----------------------------------------------------------------
@@ -253,7 +252,7 @@ class Launch3D(LaunchSolvers):
         check_wind(self.speed, (data["V_wx"], data["V_wy"], data["V_wz"]))
         return data, chi
 
-    def vacuum_guess(self, theta0: float, D: float) -> dict:
+    def vacuum_guess(self, theta0: float, D: float, speed: float | None = None) -> dict:
         """Range-domain guess: the vacuum flight at ``theta0`` along the bearing (7.3.36, no drag).
 
         Parameters
@@ -262,8 +261,10 @@ class Launch3D(LaunchSolvers):
             Launch elevation [rad].
         D : float
             Horizontal distance [ft].
+        speed : float, optional
+            Launch speed [ft/s] (default this configuration's).
         """
-        V0, g = self.speed, self.case.g
+        V0, g = (self.speed if speed is None else speed), self.case.g
         vx, vz = V0 * math.cos(theta0), V0 * math.sin(theta0)
 
         def path(s):
@@ -330,7 +331,7 @@ class Launch3D(LaunchSolvers):
             # not (the envelope parts the arcs there), so the bound is dropped and the arc checked instead
             hi = known[1] if known is not None and data["H"] <= 0.0 else ELEVATION_LIMITS[1]
             nlp = self.solver("target", self.target_intervals(data["D"]))
-            theta_g = ProjectileLaunch.vacuum_elevation(data["D"], self.speed, self.case.g, "low", data["H"])
+            theta_g = self.vacuum_elevation(data["D"], self.speed, self.case.g, "low", data["H"])
             theta_g = min(theta_g, 0.9 * hi)
             sol = nlp.solve(data, guess=self.vacuum_guess(theta_g, data["D"]),
                             bounds={"theta0": (ELEVATION_LIMITS[0], hi)}, solver="ipopt")
@@ -367,7 +368,7 @@ class Launch3D(LaunchSolvers):
                                "may change); make another Launch3D for another profile")
 
     def _direct_low(self, data: dict, chi: float, target: tuple) -> AimResult | None:
-        theta_v = ProjectileLaunch.vacuum_elevation(data["D"], self.speed, self.case.g, "low", data["H"])
+        theta_v = self.vacuum_elevation(data["D"], self.speed, self.case.g, "low", data["H"])
         sol = super()._direct_low(data["D"], data, theta_v, self.default_solver)
         return None if sol is None else self._answer(sol, data, chi, target, "low-arc aim")
 
@@ -381,7 +382,7 @@ class Launch3D(LaunchSolvers):
         params : dict
             ``D`` the horizontal distance [ft].
         """
-        return self.vacuum_guess(theta0, params["D"])
+        return self.vacuum_guess(theta0, params["D"], params["V0"])
 
     def _high_arc(self, data: dict, known) -> Solution | None:
         """The time-domain high arc, from the planar high arc in the wind along the bearing."""
@@ -418,9 +419,11 @@ class Launch3D(LaunchSolvers):
         c, s = math.cos(bearing), math.sin(bearing)
         data, chi = self._data(c, s, height, wind)
         data.pop("D")
-        key = tuple(sorted(data.items()))
-        if key in self._max_range_cache:
-            return self._max_range_cache[key]
+        return self.remembered(("max_range", chi, *sorted(data.items())),
+                               lambda: self._maximum_range(data, chi, float(height)))
+
+    def _maximum_range(self, data: dict, chi: float, height: float) -> AimResult:
+        c, s = math.cos(chi), math.sin(chi)
         planar = self.planar().max_range(height=height, speed=self.speed, wind=-data["V_wx"])
         target = (math.nan, math.nan, float(height))
         if not planar.success:
@@ -445,9 +448,7 @@ class Launch3D(LaunchSolvers):
             return AimResult(False, f"maximum range: {failure(sol)}", math.nan, math.nan, *target, solution=sol)
         D = sol.variables["D"]
         res = self._answer(sol, {**data, "D": D}, chi, (D * c, D * s, float(height)), "maximum range")
-        res = replace(res, max_range=(D, res.elevation, res.azimuth))
-        self._max_range_cache[key] = res
-        return res
+        return replace(res, max_range=(D, res.elevation, res.azimuth))
 
     def _answer(self, sol: Solution, data: dict, chi: float, target: tuple, what: str) -> AimResult:
         if not converged(sol):

@@ -9,7 +9,11 @@ maximum-range NLP — and answer them the same way:
 * the NLPs are built once per kind and mesh and re-solved for new data; a solve starts
   from a guess computed from its arguments alone (the vacuum flight, 7.3.36 without
   drag), never from an earlier answer unless the caller passes one, so an answer does
-  not depend on what ran before;
+  not depend on what ran before. For the same reason every NLP's scales are set when it
+  is stated, from the vacuum flight of the reference shot (the case's launch speed, 100
+  yd, still air), by the rule of :func:`aerotraj.ocp.scaling.name_scale`: the automatic
+  scaling would otherwise size them from the starting point of whichever solve came
+  first;
 * the range-domain mesh has ``intervals`` per 100 yd of distance, capped at
   :data:`MAX_SPANS` hundred-yard spans;
 * a solve is an answer only when its solver says it converged (Newton, or Ipopt's
@@ -27,10 +31,13 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from ..ocp import SOLVERS, ProblemError, Solution
+from ..ocp.scaling import name_scale
 
 __all__ = ["LaunchSolvers", "ELEVATION_LIMITS", "TARGET_SPAN", "MAX_SPANS", "SMALL_ALPHA", "DIRECT_LOW_LIMIT",
-           "BRANCH_STEP", "CONVERGED", "converged", "check_wind", "check_line_of_sight", "limit_note"]
+           "BRANCH_STEP", "CONVERGED", "MAX_REMEMBERED", "converged", "check_wind", "check_line_of_sight", "limit_note"]
 
 #: Elevation limits of a launch [rad]: the range-domain equations (7.3.37) need θ0 inside (−90°, 90°).
 ELEVATION_LIMITS = (math.radians(-89.5), math.radians(89.5))
@@ -44,6 +51,8 @@ SMALL_ALPHA = math.radians(15.0)
 DIRECT_LOW_LIMIT = math.radians(60.0)
 #: Raise of the target [ft] by which the low arc is told from the high one (dθ0/dH > 0 on the low arc).
 BRANCH_STEP = 1e-3
+#: Most maximum-range answers one launch object remembers (each a function of its launch data alone).
+MAX_REMEMBERED = 64
 #: Ipopt statuses that are a converged answer (Newton's converged roots report the first).
 CONVERGED = ("Solve_Succeeded", "Solved_To_Acceptable_Level")
 
@@ -166,6 +175,30 @@ class LaunchSolvers:
         self._time_mesh = dict(intervals=time_intervals, degree=degree, points=points)
         self._build_options = dict(build_options or {})
         self._solvers: dict = {}
+        self._remembered: dict = {}
+
+    def remembered(self, key: tuple, compute):
+        """The successful answer of ``compute()`` for ``key``, computed once (at most :data:`MAX_REMEMBERED` kept).
+
+        Only answers that are functions of ``key`` alone (deterministic computations from
+        the arguments, no earlier answer involved) may be remembered: a remembered answer
+        is then the one a fresh object would compute. Failures are not kept.
+
+        Parameters
+        ----------
+        key : tuple
+            Everything the answer depends on.
+        compute : callable
+            ``compute()`` → a result with ``success``.
+        """
+        if key in self._remembered:
+            return self._remembered[key]
+        result = compute()
+        if result.success:
+            if len(self._remembered) >= MAX_REMEMBERED:
+                self._remembered.pop(next(iter(self._remembered)))     # the oldest
+            self._remembered[key] = result
+        return result
 
     def statement(self, kind: str, intervals: int | None = None):
         """The problem statement of ``kind`` (a subclass gives it).
@@ -191,8 +224,46 @@ class LaunchSolvers:
         """
         key = (kind, intervals)
         if key not in self._solvers:
-            self._solvers[key] = self.statement(kind, intervals).build(**self._build_options)
+            statement = self.statement(kind, intervals)
+            for name, value in self.reference_scales(statement, kind).items():
+                if name not in statement.scales:
+                    statement.scale(name, value)
+            self._solvers[key] = statement.build(**self._build_options)
         return self._solvers[key]
+
+    def reference_scales(self, statement, kind: str) -> dict:
+        """Scales of a statement's states and decisions from the reference shot alone (see the module).
+
+        The vacuum flight over 100 yd at the case's launch speed in still air, sampled
+        along the span, launched as the problem ``kind`` is first tried: the direct
+        low-arc start for a target, the vacuum high arc for the time-domain target, 45°
+        for the maximum range, the vacuum envelope angle for the greatest height; each
+        name sized by
+        :func:`~aerotraj.ocp.scaling.name_scale` from its magnitudes there and its bounds
+        (``x_f`` by the span, a free range by the span, a free time by the flight time).
+
+        Parameters
+        ----------
+        statement : OptimalControlProblem
+            A launch statement of this object.
+        kind : str
+            Its kind (see :meth:`statement`).
+        """
+        V0, g = self.case.V0, self.case.g
+        theta = {"target_time": self.vacuum_elevation(TARGET_SPAN, V0, g, "high"), "max_range": 0.25 * math.pi,
+                 "max_height": min(math.atan(V0**2 / (g * TARGET_SPAN)), math.radians(85.0))}.get(
+            kind, min(self.vacuum_elevation(TARGET_SPAN, V0, g, "low"), 0.5 * DIRECT_LOW_LIMIT))
+        params = {"V0": V0, "V_wx": 0.0, "V_wy": 0.0, "V_wz": 0.0, "H": 0.0, "R": TARGET_SPAN, "D": TARGET_SPAN}
+        guess = self.range_guess(theta, params)
+        s = np.linspace(0.0, TARGET_SPAN, 201)
+        flight_time = TARGET_SPAN / (V0 * math.cos(theta))
+        values = {"x_f": [TARGET_SPAN], "R": [TARGET_SPAN], "D": [TARGET_SPAN], "T": [flight_time]}
+        for name, value in guess.items():
+            values[name] = np.abs(np.broadcast_to(value(s) if callable(value) else value, s.shape)).tolist()
+        scales = {name: name_scale(None, [], values.get(name, []), []) for name in statement.model.state_names}
+        for name, decision in statement.variables.items():
+            scales[name] = name_scale(None, [], values.get(name, []), [decision.lower, decision.upper])
+        return scales
 
     def target_intervals(self, D: float) -> int:
         """Intervals of the range-domain NLPs for distance ``D``: ``intervals`` per 100 yd (at most :data:`MAX_SPANS`).
@@ -241,6 +312,32 @@ class LaunchSolvers:
             The NLP's data.
         """
         raise NotImplementedError
+
+    @staticmethod
+    def vacuum_elevation(R: float, V0: float, g: float, arc: str, H: float = 0.0) -> float:
+        """Vacuum elevation that reaches height ``H`` at range ``R`` [rad] (a guess).
+
+        ``tan θ0 = (V0² ∓ sqrt(V0⁴ − g (g R² + 2 H V0²))) / (g R)`` (low arc −, high +);
+        on level ground ½ asin(gR/V0²) and 90° minus it. Out of vacuum reach: 45°.
+
+        Parameters
+        ----------
+        R : float
+            Range to the target [ft].
+        V0 : float
+            Launch speed [ft/s].
+        g : float
+            Gravity [ft/s²].
+        arc : {"low", "high"}
+            Which of the two vacuum solutions.
+        H : float
+            Target height above the launch point [ft].
+        """
+        disc = V0**4 - g * (g * R**2 + 2.0 * H * V0**2)
+        if disc < 0.0:
+            return 0.25 * math.pi
+        root = math.sqrt(disc)
+        return math.atan((V0**2 - root if arc == "low" else V0**2 + root) / (g * R))
 
     @staticmethod
     def on_low_arc(nlp, sol: Solution, params: dict) -> bool:

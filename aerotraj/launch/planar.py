@@ -149,7 +149,6 @@ class ProjectileLaunch(LaunchSolvers):
         self.time_model = case.model()
         self.model = self.time_model.with_independent("x_f")
         self._range_mesh = dict(intervals=range_intervals, degree=degree, points=points)
-        self._max_range_cache: dict = {}   # launch data → maximum range: a function of its key alone
 
     # -- the problem statements --------------------------------------------------------
     def _common(self, ocp: OptimalControlProblem):
@@ -334,32 +333,6 @@ class ProjectileLaunch(LaunchSolvers):
         guess = {n: (lambda s, y=flight[n]: np.interp(s, t, y)) for n in self.time_model.state_names}
         return {**guess, "theta0": theta, "T": float(t[-1])}
 
-    @staticmethod
-    def vacuum_elevation(R: float, V0: float, g: float, arc: str, H: float = 0.0) -> float:
-        """Vacuum elevation that reaches height ``H`` at range ``R`` [rad] (a guess).
-
-        ``tan θ0 = (V0² ∓ sqrt(V0⁴ − g (g R² + 2 H V0²))) / (g R)`` (low arc −, high +);
-        on level ground ½ asin(gR/V0²) and 90° minus it. Out of vacuum reach: 45°.
-
-        Parameters
-        ----------
-        R : float
-            Range to the target [ft].
-        V0 : float
-            Launch speed [ft/s].
-        g : float
-            Gravity [ft/s²].
-        arc : {"low", "high"}
-            Which of the two vacuum solutions.
-        H : float
-            Target height above the launch point [ft].
-        """
-        disc = V0**4 - g * (g * R**2 + 2.0 * H * V0**2)
-        if disc < 0.0:
-            return 0.25 * math.pi
-        root = math.sqrt(disc)
-        return math.atan((V0**2 - root if arc == "low" else V0**2 + root) / (g * R))
-
     # -- answers -----------------------------------------------------------------------------
     def _data(self, height, speed, wind):
         V0 = self.case.V0 if speed is None else float(speed)
@@ -389,9 +362,9 @@ class ProjectileLaunch(LaunchSolvers):
             Constant horizontal wind [ft/s], headwind positive.
         """
         data = self._data(height, speed, wind)
-        key = tuple(sorted(data.items()))
-        if key in self._max_range_cache:
-            return self._max_range_cache[key]
+        return self.remembered(("max_range", *sorted(data.items())), lambda: self._maximum_range(data))
+
+    def _maximum_range(self, data: dict) -> LaunchResult:
         solver = self.solver("max_range")
         flights = self.scan(data)
         if not flights:
@@ -410,10 +383,7 @@ class ProjectileLaunch(LaunchSolvers):
                                        f"downrange (θ0 = {math.degrees(theta0):.1f}°), a lower bound",
                                 math.nan, math.nan, data["H"], solution=sol)
         result = self._answer(sol, data, sol.variables["R"], what="maximum range")
-        if result.success:
-            result = replace(result, max_range=(result.range, result.elevation))
-            self._max_range_cache[key] = result
-        return result
+        return replace(result, max_range=(result.range, result.elevation)) if result.success else result
 
     def scan(self, data: dict) -> list[tuple[float, float]]:
         """``(θ0, landing range)`` [rad, ft] of the :meth:`flight` at each of :data:`SCAN_DEGREES`.
@@ -540,9 +510,7 @@ class ProjectileLaunch(LaunchSolvers):
         sol = self._direct_low(R, {**data, "R": R}, theta_v, method)
         if sol is None:
             return None
-        cached = self._max_range_cache.get(tuple(sorted(data.items())))
-        return replace(self._answer(sol, data, R, what="low-arc elevation"),
-                       max_range=cached.max_range if cached is not None else None)
+        return self._answer(sol, data, R, what="low-arc elevation")
 
     def range_guess(self, theta0: float, params: dict) -> dict:
         """The range-domain :meth:`vacuum_guess` at ``theta0`` for the NLP data ``params``.
