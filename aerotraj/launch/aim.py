@@ -184,56 +184,31 @@ class Launch3D(LaunchSolvers):
         other._remembered = {}
         return other
 
-    # -- problem statements -----------------------------------------------------------------
-    def _launch(self, ocp: OptimalControlProblem, theta0, psi0, V0) -> dict:
-        f0 = self.wind.factor(0.0)
-        wind0 = tuple(f0 * ocp[n] for n in ("V_wx", "V_wy", "V_wz"))
-        return launch_state_6dof(V0, theta0, psi0, wind0)
+    # -- the problem statement ----------------------------------------------------------------
+    LEVEL = ("y_f",)
 
-    def statement(self, kind: str, intervals: int | None = None) -> OptimalControlProblem:
-        """The problem statement of ``kind``, in the target frame.
+    def initial_states(self, ocp: OptimalControlProblem, theta0, V0, time_domain: bool) -> dict:
+        """The 6-DOF launch state (:func:`~aerotraj.models.launch_state_6dof`) in the target frame.
 
-        ``"target"``: range domain, span ``0 → D`` (data), final ``y_f = 0``, ``z_f = −H``.
-        ``"target_time"``: time domain, free final time ``T``, final ``x_f = D``,
-        ``y_f = 0``, ``z_f = −H`` (the high arc).
-        ``"max_range"``: range domain, ``D`` a decision, maximised, same final conditions.
+        Adds the decision ``psi0``, the launch azimuth relative to the target's bearing.
 
         Parameters
         ----------
-        kind : {"target", "target_time", "max_range"}
-            Which problem.
-        intervals : int, optional
-            Intervals of the range-domain mesh (default: the per-100-yd value).
+        ocp : OptimalControlProblem
+            The statement being written.
+        theta0, V0 : SX
+            Its launch elevation and speed.
+        time_domain : bool
+            Time (``x_f`` a state) or range (``t`` a state) independent.
         """
-        if kind not in ("target", "target_time", "max_range"):
-            raise ProblemError(f"kind must be 'target', 'target_time' or 'max_range', got {kind!r}")
-        time_domain = kind == "target_time"
-        mesh = self._time_mesh if time_domain else {**self._mesh, "intervals": intervals or self._mesh["intervals"]}
-        ocp = OptimalControlProblem(self.time_model if time_domain else self.model, **mesh)
-        H = ocp.parameter("H", 0.0, unit="ft", description="target height above the launch point")
-        V0 = ocp.parameter("V0", self.speed, unit="ft/s", description="launch speed relative to the ground")
-        theta0 = ocp.variable("theta0", guess=0.1, lower=ELEVATION_LIMITS[0], upper=ELEVATION_LIMITS[1],
-                              unit="rad", description="launch elevation")
         psi0 = ocp.variable("psi0", guess=0.0, lower=AZIMUTH_LIMITS[0], upper=AZIMUTH_LIMITS[1], unit="rad",
                             description="launch azimuth relative to the target's bearing")
-        x0 = self._launch(ocp, theta0, psi0, V0)
-        if kind == "max_range":
-            D = ocp.variable("D", guess=300.0, lower=1.0, upper=1e6, unit="ft", description="range")
-            ocp.maximize(terminal=D)
-        else:
-            D = ocp.parameter("D", 300.0, unit="ft", description="horizontal distance of the target")
+        f0 = self.wind.factor(0.0)
+        x0 = launch_state_6dof(V0, theta0, psi0, tuple(f0 * ocp[n] for n in ("V_wx", "V_wy", "V_wz")))
         if time_domain:
-            T = ocp.variable("T", guess=2.0, lower=1e-3, upper=1e3, unit="s", description="time of flight")
-            ocp.span(0.0, T)
-            ocp.initial_state(x0)
-            ocp.final("x_f", equals=D, name="range")
-        else:
-            ocp.span(0.0, D)
-            x0.pop("x_f")
-            ocp.initial_state({**x0, "t": 0.0})
-        ocp.final("y_f", equals=0.0, name="crossrange")
-        ocp.final("z_f", equals=-H, name="height")
-        return ocp
+            return x0
+        x0.pop("x_f")
+        return {**x0, "t": 0.0}
 
     # -- data and guesses ------------------------------------------------------------------
     def _data(self, range, crossrange, height, wind):

@@ -33,7 +33,7 @@ import math
 
 import numpy as np
 
-from ..ocp import SOLVERS, ProblemError, Solution
+from ..ocp import SOLVERS, OptimalControlProblem, ProblemError, Solution
 from ..ocp.scaling import name_scale
 
 __all__ = ["LaunchSolvers", "ELEVATION_LIMITS", "TARGET_SPAN", "MAX_SPANS", "SMALL_ALPHA", "DIRECT_LOW_LIMIT",
@@ -151,9 +151,12 @@ def check_line_of_sight(D: float, H: float, still_air: bool) -> None:
 class LaunchSolvers:
     """The launch NLPs of one projectile, built on first use and re-solved (the shared skeleton).
 
-    Subclasses give :meth:`statement` (the problem of each kind) and ``build_options``;
-    this class keeps the built solvers — never an answer — and applies the mesh rule,
-    the solver choice and the arc check.
+    One statement for both (:meth:`statement`); a subclass gives its models (``model``
+    along x_f, ``time_model``), ``case``, the name of the distance (:attr:`DISTANCE`),
+    its kinds, the launch state (:meth:`initial_states`), the final conditions
+    besides the height (:attr:`LEVEL`) and the range-domain guess
+    (:meth:`range_guess`). This class keeps the built solvers — never an answer — and
+    applies the mesh rule, the solver choice and the arc check.
 
     Parameters
     ----------
@@ -175,6 +178,7 @@ class LaunchSolvers:
         self._time_mesh = dict(intervals=time_intervals, degree=degree, points=points)
         self._build_options = dict(build_options or {})
         self._solvers: dict = {}
+        self._references: dict = {}
         self._remembered: dict = {}
 
     def remembered(self, key: tuple, compute):
@@ -200,15 +204,87 @@ class LaunchSolvers:
             self._remembered[key] = result
         return result
 
-    def statement(self, kind: str, intervals: int | None = None):
-        """The problem statement of ``kind`` (a subclass gives it).
+    #: Name of the target's distance in the NLPs (the span of the range domain).
+    DISTANCE = "D"
+    #: The kinds of :meth:`statement` this launch poses.
+    KINDS: tuple = ("target", "target_time", "max_range")
+    #: States held at 0 at the target besides the height (the crossrange of a 3-D shot).
+    LEVEL: tuple = ()
+
+    def statement(self, kind: str, intervals: int | None = None) -> OptimalControlProblem:
+        """The problem statement of ``kind`` (``intervals`` overrides the range-domain mesh).
+
+        ``"target"``: range domain (7.3.37), span ``0 → D`` (data), final ``z_f = −H``
+        (and the :attr:`LEVEL` states 0).
+        ``"target_time"``: time domain, free final time ``T``, final ``x_f = D`` and the
+        same conditions (the high arc, whose steep descent the range domain resolves
+        poorly: ``dx_f/dt → 0``).
+        ``"max_range"``: range domain, ``D`` a decision, maximised, same final conditions.
+        ``"max_height"``: range domain, span ``0 → D`` (data), the height at ``D``
+        maximised: the launch whose flight touches the envelope of all flights at ``D``,
+        which parts the low arc from the high one.
 
         Parameters
         ----------
         kind : str
-            Which problem.
+            Which problem, one of :attr:`KINDS`.
         intervals : int, optional
             Mesh intervals instead of the default for that problem.
+        """
+        if kind not in self.KINDS:
+            raise ProblemError(f"kind must be one of {', '.join(map(repr, self.KINDS))}, got {kind!r}")
+        time_domain = kind == "target_time"
+        mesh = self._time_mesh if time_domain else self.range_mesh(kind)
+        if intervals and not time_domain:
+            mesh = {**mesh, "intervals": intervals}
+        ocp = OptimalControlProblem(self.time_model if time_domain else self.model, **mesh)
+        H = ocp.parameter("H", 0.0, unit="ft", description="target height above the launch point")
+        V0 = ocp.parameter("V0", self.case.V0, unit="ft/s", description="launch speed relative to the ground")
+        theta0 = ocp.variable("theta0", guess=0.1, lower=ELEVATION_LIMITS[0], upper=ELEVATION_LIMITS[1],
+                              unit="rad", description="launch elevation")
+        x0 = self.initial_states(ocp, theta0, V0, time_domain)
+        if kind == "max_range":
+            D = ocp.variable(self.DISTANCE, guess=300.0, lower=1.0, upper=1e6, unit="ft", description="range")
+            ocp.maximize(terminal=D)
+        else:
+            D = ocp.parameter(self.DISTANCE, 300.0, unit="ft", description="horizontal distance of the target")
+        if time_domain:
+            T = ocp.variable("T", guess=2.0, lower=1e-3, upper=1e3, unit="s", description="time of flight")
+            ocp.span(0.0, T)
+            ocp.initial_state(x0)
+            ocp.final("x_f", equals=D, name="range")
+        else:
+            ocp.span(0.0, D)
+            ocp.initial_state(x0)
+        if kind == "max_height":
+            ocp.maximize(terminal=-self.model["z_f"])
+            return ocp
+        for name in self.LEVEL:
+            ocp.final(name, equals=0.0, name="crossrange")
+        ocp.final("z_f", equals=-H, name="height")
+        return ocp
+
+    def range_mesh(self, kind: str) -> dict:
+        """The range-domain mesh of ``kind`` (the target mesh per 100 yd unless a subclass says otherwise).
+
+        Parameters
+        ----------
+        kind : str
+            One of :attr:`KINDS`.
+        """
+        return self._mesh
+
+    def initial_states(self, ocp: OptimalControlProblem, theta0, V0, time_domain: bool) -> dict:
+        """The launch state of the statement (a subclass gives it; it may add decisions such as the azimuth).
+
+        Parameters
+        ----------
+        ocp : OptimalControlProblem
+            The statement being written.
+        theta0, V0 : SX
+            Its launch elevation (a decision) and speed (a parameter).
+        time_domain : bool
+            Whether time (``x_f`` a state, starting at 0) or range (``t`` a state) is independent.
         """
         raise NotImplementedError
 
@@ -290,16 +366,52 @@ class LaunchSolvers:
         return self.default_solver if solver is None else self._method(solver)
 
     def _direct_low(self, D: float, params: dict, theta_vacuum: float, method: str) -> Solution | None:
-        """The low arc solved directly from the vacuum guess, bounded by :data:`DIRECT_LOW_LIMIT`; None if not."""
-        nlp = self.solver("target", self.target_intervals(D))
+        """The low arc solved directly, bounded by :data:`DIRECT_LOW_LIMIT`; None if not.
+
+        First from the :meth:`reference` solution of the same mesh, then from the vacuum
+        guess: both starts are functions of the arguments and the mesh alone.
+        """
+        intervals = self.target_intervals(D)
+        nlp = self.solver("target", intervals)
         bounds = {"theta0": (ELEVATION_LIMITS[0], DIRECT_LOW_LIMIT)}
-        theta_g = min(theta_vacuum, 0.5 * DIRECT_LOW_LIMIT)
-        sol = nlp.solve(params, guess=self.range_guess(theta_g, params), bounds=bounds,
-                        solver="newton" if method == "auto" else method)
-        if not converged(sol) or not sol.variables["theta0"] < DIRECT_LOW_LIMIT or not self.on_low_arc(
-                nlp, sol, params):
-            return None
-        return sol
+        reference = self.reference(intervals)
+        vacuum = self.range_guess(min(theta_vacuum, 0.5 * DIRECT_LOW_LIMIT), params)
+        for start in ((reference, vacuum) if reference is not None else (vacuum,)):
+            sol = nlp.solve(params, guess=start, bounds=bounds, solver="newton" if method == "auto" else method)
+            if converged(sol) and sol.variables["theta0"] < DIRECT_LOW_LIMIT and self.on_low_arc(nlp, sol, params):
+                return sol
+        return None
+
+    #: Model parameters of the wind in the NLPs (all zero in the reference shot).
+    WIND: tuple = ("V_wx", "V_wy", "V_wz")
+
+    def reference(self, intervals: int) -> Solution | None:
+        """The reference shot of the target mesh with ``intervals``: the start of every direct low-arc solve.
+
+        The low arc at the end of the mesh's ``k`` spans, ``k × 100 yd`` (or, beyond the
+        reach, ``(k − ½) × 100 yd``), on level ground, in still air, at the case's launch
+        speed, solved (Newton) from the vacuum guess on first use and kept: a function of
+        the mesh and the case alone, never of an earlier request. None if neither
+        converges (the vacuum guess is then used alone).
+
+        Parameters
+        ----------
+        intervals : int
+            Intervals of the target mesh (:meth:`target_intervals`).
+        """
+        if intervals not in self._references:
+            self._references[intervals] = None
+            spans = intervals / self._mesh["intervals"]
+            for D in (spans * TARGET_SPAN, (spans - 0.5) * TARGET_SPAN):
+                params = {"H": 0.0, "V0": self.case.V0, self.DISTANCE: D, **dict.fromkeys(self.WIND, 0.0)}
+                theta = min(self.vacuum_elevation(D, self.case.V0, self.case.g, "low"), 0.5 * DIRECT_LOW_LIMIT)
+                sol = self.solver("target", intervals).solve(
+                    params, guess=self.range_guess(theta, params),
+                    bounds={"theta0": (ELEVATION_LIMITS[0], DIRECT_LOW_LIMIT)}, solver="newton")
+                if converged(sol):
+                    self._references[intervals] = sol
+                    break
+        return self._references[intervals]
 
     def range_guess(self, theta0: float, params: dict) -> dict:
         """The range-domain vacuum guess at ``theta0`` for the data ``params`` (a subclass gives it).

@@ -150,60 +150,35 @@ class ProjectileLaunch(LaunchSolvers):
         self.model = self.time_model.with_independent("x_f")
         self._range_mesh = dict(intervals=range_intervals, degree=degree, points=points)
 
-    # -- the problem statements --------------------------------------------------------
-    def _common(self, ocp: OptimalControlProblem):
-        H = ocp.parameter("H", 0.0, unit="ft", description="target height above the launch point")
-        V0 = ocp.parameter("V0", self.case.V0, unit="ft/s", description="launch speed relative to the ground")
-        theta0 = ocp.variable("theta0", guess=0.1, lower=ELEVATION_LIMITS[0], upper=ELEVATION_LIMITS[1],
-                               unit="rad", description="launch elevation")
-        return H, V0, theta0
+    # -- the problem statement ---------------------------------------------------------------
+    DISTANCE = "R"
+    WIND = ("V_wx",)
+    KINDS = ("target", "target_time", "max_range", "max_height")
 
-    def statement(self, kind: str, intervals: int | None = None) -> OptimalControlProblem:
-        """The problem statement of ``kind`` (``intervals`` overrides the target mesh).
-
-        ``"target"``: range domain, span ``0 → R`` (data), final ``z_f = −H``.
-        ``"target_time"``: time domain, free final time ``T``, final ``x_f = R`` and
-        ``z_f = −H`` (used for the high arc, whose steep descent the range domain
-        resolves poorly: ``dx_f/dt → 0``).
-        ``"max_range"``: range domain, span ``0 → R`` with ``R`` a decision, maximised.
-        ``"max_height"``: range domain, span ``0 → R`` (data), the height at ``R``
-        maximised: the launch angle whose flight touches the envelope of all flights at
-        ``R``, which separates the low arc from the high one.
+    def range_mesh(self, kind: str) -> dict:
+        """The range-domain mesh of ``kind``: ``range_intervals`` for the maximum range, else the target mesh.
 
         Parameters
         ----------
-        kind : {"target", "target_time", "max_range", "max_height"}
-            Which problem (see :meth:`statement`).
-        intervals : int, optional
-            Mesh intervals instead of the default for that problem.
+        kind : str
+            One of :attr:`KINDS`.
         """
-        if kind == "target_time":
-            ocp = OptimalControlProblem(self.time_model, **self._time_mesh)
-            H, V0, theta0 = self._common(ocp)
-            R = ocp.parameter("R", 300.0, unit="ft", description="target range")
-            T = ocp.variable("T", guess=2.0, lower=1e-3, upper=1e3, unit="s", description="time of flight")
-            ocp.span(0.0, T)
-            ocp.initial_state({**launch_state(V0, theta0, ocp["V_wx"], ocp["V_wz"]), "x_f": 0.0, "z_f": 0.0})
-            ocp.final("x_f", equals=R, name="range")
-            ocp.final("z_f", equals=-H, name="height")
-            return ocp
-        if kind not in ("target", "max_range", "max_height"):
-            raise ProblemError(f"kind must be 'target', 'target_time', 'max_range' or 'max_height', got {kind!r}")
-        mesh = self._range_mesh if kind == "max_range" else self._mesh
-        ocp = OptimalControlProblem(self.model, **{**mesh, "intervals": intervals or mesh["intervals"]})
-        H, V0, theta0 = self._common(ocp)
-        if kind == "max_range":
-            R = ocp.variable("R", guess=300.0, lower=1.0, upper=1e6, unit="ft", description="range")
-            ocp.maximize(terminal=R)
-        else:
-            R = ocp.parameter("R", 300.0, unit="ft", description="target range")
-        ocp.span(0.0, R)
-        ocp.initial_state({**launch_state(V0, theta0, ocp["V_wx"], ocp["V_wz"]), "t": 0.0, "z_f": 0.0})
-        if kind == "max_height":
-            ocp.maximize(terminal=-self.model["z_f"])
-        else:
-            ocp.final("z_f", equals=-H, name="height")
-        return ocp
+        return self._range_mesh if kind == "max_range" else self._mesh
+
+    def initial_states(self, ocp: OptimalControlProblem, theta0, V0, time_domain: bool) -> dict:
+        """The launch state (7.3.36 with the wind, :func:`launch_state`) at the origin.
+
+        Parameters
+        ----------
+        ocp : OptimalControlProblem
+            The statement being written.
+        theta0, V0 : SX
+            Its launch elevation and speed.
+        time_domain : bool
+            Time (``x_f`` a state) or range (``t`` a state) independent.
+        """
+        x0 = launch_state(V0, theta0, ocp["V_wx"], ocp["V_wz"])
+        return {**x0, "x_f": 0.0, "z_f": 0.0} if time_domain else {**x0, "t": 0.0, "z_f": 0.0}
 
     # -- guesses ---------------------------------------------------------------------------
     def vacuum_guess(self, theta0: float, V0: float, wind: float = 0.0, along: str = "x_f") -> dict:
