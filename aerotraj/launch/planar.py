@@ -540,8 +540,7 @@ class ProjectileLaunch(LaunchSolvers):
             raise ProblemError("start must be a successful LaunchResult of elevation() to re-solve from")
         target = start.solution.solver
         data = self._data(height, speed, wind)
-        sol = target.solve({**data, "R": float(range)}, guess=start.solution,
-                           solver="newton" if method == "auto" else method)
+        sol = target.solve({**data, "R": float(range)}, start=start.solution, solver=method)
         return self._answer(sol, data, float(range), what="elevation")
 
     def _answer(self, sol: Solution, data: dict, R: float, what: str) -> LaunchResult:
