@@ -29,8 +29,9 @@ angle-compensated distance an archer would dial (:func:`~aerotraj.launch.incline
 a 3-D run also writes ``bow_elevation_views.png``, the flight in top and side view with
 the aim line, the wind and the target (the default run's files stay as they were).
 
-:func:`add_launch_arguments`, :func:`launch_data`, :func:`result_json`,
-:func:`plot_flight` and :func:`finish` are shared with ``max-range``.
+:func:`add_launch_arguments`, :func:`launch_data`, :func:`plot_flight` and
+:func:`finish` are shared with ``max-range``; the records are the answers' own
+(:meth:`~aerotraj.launch.LaunchResult.record`, :meth:`~aerotraj.launch.AimResult.record`).
 """
 
 from __future__ import annotations
@@ -50,7 +51,7 @@ from .arrow import plot_panels
 from .launch_plots import plot_views
 
 __all__ = ["add_arguments", "run", "main", "add_launch_arguments", "add_wind_arguments", "launch_data",
-           "result_json", "plot_flight", "finish", "aim_json"]
+           "plot_flight", "finish"]
 
 PROG = "aerotraj bow-elevation"
 
@@ -130,41 +131,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_output_arguments(parser, "bow_elevation.png")
 
 
-def _number(value: float):
-    return float(value) if math.isfinite(value) else None
-
-
-def result_json(result: LaunchResult) -> dict:
-    """The ``result.json`` record (degrees, seconds, ft/s, inches; ``null`` where no answer).
-
-    ``miss_in`` is the height of the answer re-simulated with CVODES above the target at
-    the target range, in inches (negative: below it); :meth:`LaunchResult.miss` is the
-    residual of the final condition on z_f (positive down), hence the sign.
-
-    Parameters
-    ----------
-    result : LaunchResult
-        The answer (or the failure) of a launch problem.
-    """
-    miss_ft = -result.miss() if result.success else math.nan
-    record = {
-        "success": bool(result.success),
-        "message": result.message,
-        "elevation_deg": _number(math.degrees(result.elevation)),
-        "time_of_flight_s": _number(result.time_of_flight),
-        "speed_ft_s": _number(result.speed),
-        "theta_deg": _number(math.degrees(result.theta)),
-        "alpha_deg": _number(math.degrees(result.alpha)),
-        "miss_in": _number(convert(miss_ft, "ft", "in")),
-        "range_yd": _number(convert(result.range, "ft", "yd")),
-        "target_height_in": _number(convert(result.height, "ft", "in")),
-    }
-    if result.max_range is not None:
-        record["max_range_yd"] = _number(convert(result.max_range[0], "ft", "yd"))
-        record["max_range_elevation_deg"] = _number(math.degrees(result.max_range[1]))
-    return record
-
-
 def plot_flight(result: LaunchResult, path, title: str) -> None:
     """The Example 7.3.4 panels of the answer (:func:`~aerotraj.apps.arrow.plot_panels`).
 
@@ -203,7 +169,7 @@ def finish(args: argparse.Namespace, prog: str, result: LaunchResult, record: di
     result : LaunchResult
         The answer (or the failure).
     record : dict
-        The ``result.json`` record (:func:`result_json`).
+        The ``result.json`` record (:meth:`~aerotraj.launch.LaunchResult.record`).
     text : str or None
         The answer as printed text (a table), or None.
     out : output set or None
@@ -231,44 +197,6 @@ def _check_combination(args: argparse.Namespace) -> None:
         raise UsageError(f"--inclination must lie strictly between -90 and 90 degrees, got {args.inclination:g}")
 
 
-def aim_json(aim, drift_ft: float) -> dict:
-    """The ``result.json`` record of a 3-D answer (:class:`~aerotraj.launch.AimResult`).
-
-    The keys of :func:`result_json` (``miss_in``: the height of the re-simulated answer
-    above the target, inches) with ``azimuth_deg``, ``drift_in`` (the drift if aimed
-    straight, right positive) and ``crossrange_miss_in`` (the re-simulated answer's
-    offset to the right of the target).
-
-    Parameters
-    ----------
-    aim : AimResult
-        The answer of :meth:`~aerotraj.launch.Launch3D.aim`.
-    drift_ft : float
-        Crossrange drift [ft] of the same launch aimed straight at the target.
-    """
-    miss = aim.miss() if aim.success else {"height": math.nan, "crossrange": math.nan}
-    end = aim.solution.final if aim.success else {}
-    record = {
-        "success": bool(aim.success),
-        "message": aim.message,
-        "elevation_deg": _number(math.degrees(aim.elevation)),
-        "time_of_flight_s": _number(aim.time_of_flight),
-        "speed_ft_s": _number(aim.speed),
-        "theta_deg": _number(math.degrees(end.get("theta", math.nan))),
-        "alpha_deg": _number(math.degrees(end.get("alpha", math.nan))),
-        "miss_in": _number(convert(-miss["height"], "ft", "in")),
-        "range_yd": _number(convert(aim.range, "ft", "yd")),
-        "target_height_in": _number(convert(aim.height, "ft", "in")),
-        "azimuth_deg": _number(math.degrees(aim.azimuth)),
-        "drift_in": _number(convert(drift_ft, "ft", "in")),
-        "crossrange_miss_in": _number(convert(miss.get("crossrange", 0.0), "ft", "in")),
-    }
-    if aim.max_range is not None:
-        record["max_range_yd"] = _number(convert(aim.max_range[0], "ft", "yd"))
-        record["max_range_elevation_deg"] = _number(math.degrees(aim.max_range[1]))
-    return record
-
-
 def _run_3d(args: argparse.Namespace, out) -> int:
     """The 6-DOF answer: crosswind, vertical wind, or a line-of-sight target."""
     wind = Wind(head=args.wind, cross=args.crosswind, vertical=args.wind_vertical)
@@ -284,16 +212,9 @@ def _run_3d(args: argparse.Namespace, out) -> int:
     if aim.success and aim.max_range is None:            # the direct low-arc solve skips it; report it
         best = launch.max_range(aim.bearing, height=aim.height)
         aim = replace(aim, max_range=best.max_range if best.success else None)
-    record = aim_json(aim, drift)
+    record = aim.record(drift)
     if shot is not None:
-        record.update({
-            "distance_yd": args.distance, "inclination_deg": args.inclination,
-            "horizontal_range_yd": _number(convert(shot.range, "ft", "yd")),
-            "height_in": _number(convert(shot.height, "ft", "in")),
-            "rifleman_distance_yd": _number(convert(shot.rifleman_distance, "ft", "yd")),
-            "compensated_distance_yd": _number(convert(shot.compensated_distance, "ft", "yd")),
-            "compensated_distance_note": shot.message,
-            "sight_angle_deg": _number(math.degrees(shot.sight_angle))})
+        record.update({**shot.record(), "distance_yd": args.distance, "inclination_deg": args.inclination})
     text = None
     if aim.success:
         where = (f"{args.distance:g} yd along a line of sight inclined {args.inclination:g}°" if shot is not None
@@ -349,7 +270,7 @@ def run(args: argparse.Namespace) -> int:
     if result.success and result.max_range is None:       # the direct low-arc solve skips it; report it
         best = launch.max_range(**launch_data(args))
         result = replace(result, max_range=best.max_range if best.success else None)
-    record = result_json(result)
+    record = result.record()
     record.update({"azimuth_deg": 0.0 if result.success else None, "drift_in": 0.0 if result.success else None})
     title = text = None
     if result.success:

@@ -17,7 +17,7 @@ import math
 from ..launch import ProjectileLaunch
 from ..units import convert
 from ._common import add_output_arguments, format_table, make_main, open_output, reports_errors
-from .bow_elevation import add_launch_arguments, finish, launch_data, result_json
+from .bow_elevation import add_launch_arguments, finish, launch_data
 
 __all__ = ["add_arguments", "run", "main"]
 
@@ -51,7 +51,7 @@ def run(args: argparse.Namespace) -> int:
     record = {"success": bool(result.success), "message": result.message,
               "elevation_deg": math.degrees(result.elevation) if result.success else None,
               "range_ft": result.range if result.success else None}
-    record.update({k: v for k, v in result_json(result).items() if k not in record})
+    record.update({k: v for k, v in result.record().items() if k not in record})
     title = text = None
     if result.success:
         text = f"maximum range to a height of {args.target_height:g} in:\n" + format_table(["quantity", "value"], [

@@ -35,7 +35,7 @@ from ..models.projectile6dof import launch_state_6dof, projectile6dof_model
 from ..models.wind import Wind
 from ..ocp import OptimalControlProblem, ProblemError, Solution
 from ..units import convert
-from .base import ELEVATION_LIMITS, LaunchSolvers, check_line_of_sight, check_wind, converged, failure
+from .base import ELEVATION_LIMITS, LaunchSolvers, check_line_of_sight, check_wind, converged, failure, record
 from .planar import ProjectileLaunch
 
 __all__ = ["Launch3D", "AimResult"]
@@ -117,6 +117,27 @@ class AimResult:
             raise ValueError("no solution to verify: " + self.message)
         res = self.solution.verify().final_residuals
         return {k: res[k] for k in ("crossrange", "height") if k in res}
+
+    def record(self, drift: float) -> dict:
+        """The answer as a JSON record: the keys of :meth:`LaunchResult.record` and the 3-D ones.
+
+        ``azimuth_deg``, ``drift_in`` (the drift if aimed straight, right positive) and
+        ``crossrange_miss_in`` (the re-simulated answer's offset to the right of the
+        target).
+
+        Parameters
+        ----------
+        drift : float
+            Crossrange drift [ft] of the same launch aimed straight at the target
+            (:meth:`Launch3D.drift`).
+        """
+        miss = self.miss() if self.success else {"height": math.nan, "crossrange": math.nan}
+        end = self.solution.final if self.success else {}
+        out = record(self, -miss["height"], end.get("theta", math.nan), end.get("alpha", math.nan))
+        number = [None if not math.isfinite(v) else float(v) for v in (
+            math.degrees(self.azimuth), convert(drift, "ft", "in"), convert(miss.get("crossrange", 0.0), "ft", "in"))]
+        out.update(zip(("azimuth_deg", "drift_in", "crossrange_miss_in"), number))
+        return out
 
 
 class Launch3D(LaunchSolvers):

@@ -35,9 +35,11 @@ import numpy as np
 
 from ..ocp import SOLVERS, OptimalControlProblem, ProblemError, Solution
 from ..ocp.scaling import name_scale
+from ..units import convert
 
 __all__ = ["LaunchSolvers", "ELEVATION_LIMITS", "TARGET_SPAN", "MAX_SPANS", "SMALL_ALPHA", "DIRECT_LOW_LIMIT",
-           "BRANCH_STEP", "CONVERGED", "MAX_REMEMBERED", "converged", "check_wind", "check_line_of_sight", "limit_note"]
+           "BRANCH_STEP", "CONVERGED", "MAX_REMEMBERED", "record", "json_number", "converged", "failure",
+           "check_wind", "check_line_of_sight", "limit_note"]
 
 #: Elevation limits of a launch [rad]: the range-domain equations (7.3.37) need θ0 inside (−90°, 90°).
 ELEVATION_LIMITS = (math.radians(-89.5), math.radians(89.5))
@@ -146,6 +148,51 @@ def check_line_of_sight(D: float, H: float, still_air: bool) -> None:
                            f"every flight runs below its launch line, so it needs θ0 above the "
                            f"{math.degrees(ELEVATION_LIMITS[1]):g}° elevation limit of the range-domain equations "
                            f"(7.3.37 hold only for |θ0| < 90°)")
+
+
+def json_number(value: float):
+    """``value`` as a float, or None when it is not finite (JSON has no NaN).
+
+    Parameters
+    ----------
+    value : float
+        A number.
+    """
+    return float(value) if math.isfinite(value) else None
+
+
+def record(result, miss_ft: float, theta: float, alpha: float) -> dict:
+    """The JSON record of a launch answer (degrees, seconds, ft/s, yards, inches; ``None`` where no number).
+
+    Shared by :meth:`LaunchResult.record` and :meth:`AimResult.record`. ``miss_in`` is the
+    height of the re-simulated answer above the target at its distance [in].
+
+    Parameters
+    ----------
+    result : LaunchResult or AimResult
+        The answer (``success``, ``message``, ``elevation``, ``time_of_flight``, ``speed``,
+        ``range``, ``height``, ``max_range``).
+    miss_ft : float
+        Height of the re-simulated flight above the target [ft] (NaN without an answer).
+    theta, alpha : float
+        Elevation and angle of attack of the arrow at the target [rad].
+    """
+    out = {
+        "success": bool(result.success),
+        "message": result.message,
+        "elevation_deg": json_number(math.degrees(result.elevation)),
+        "time_of_flight_s": json_number(result.time_of_flight),
+        "speed_ft_s": json_number(result.speed),
+        "theta_deg": json_number(math.degrees(theta)),
+        "alpha_deg": json_number(math.degrees(alpha)),
+        "miss_in": json_number(convert(miss_ft, "ft", "in")),
+        "range_yd": json_number(convert(result.range, "ft", "yd")),
+        "target_height_in": json_number(convert(result.height, "ft", "in")),
+    }
+    if result.max_range is not None:
+        out["max_range_yd"] = json_number(convert(result.max_range[0], "ft", "yd"))
+        out["max_range_elevation_deg"] = json_number(math.degrees(result.max_range[1]))
+    return out
 
 
 class LaunchSolvers:

@@ -21,7 +21,9 @@ from dataclasses import dataclass
 
 from ..models.wind import Wind
 from ..ocp import ProblemError
+from ..units import convert
 from .aim import AimResult, Launch3D
+from .base import json_number
 
 __all__ = ["InclinedShot", "inclined_shot", "check_inclination"]
 
@@ -70,6 +72,21 @@ class InclinedShot:
     def rifleman_distance(self) -> float:
         """The horizontal distance ``d cos i`` [ft] (the rifleman's rule)."""
         return self.range
+
+    def record(self) -> dict:
+        """The shot's own figures as JSON (yards, inches, degrees; ``None`` where no number).
+
+        ``compensated_distance_note`` says how the compensated distance was found, or why
+        it is unavailable.
+        """
+        return {"distance_yd": json_number(convert(self.distance, "ft", "yd")),
+                "inclination_deg": json_number(math.degrees(self.inclination)),
+                "horizontal_range_yd": json_number(convert(self.range, "ft", "yd")),
+                "height_in": json_number(convert(self.height, "ft", "in")),
+                "rifleman_distance_yd": json_number(convert(self.rifleman_distance, "ft", "yd")),
+                "compensated_distance_yd": json_number(convert(self.compensated_distance, "ft", "yd")),
+                "compensated_distance_note": self.message,
+                "sight_angle_deg": json_number(math.degrees(self.sight_angle))}
 
 
 def check_inclination(inclination: float) -> None:

@@ -32,7 +32,7 @@ from .. import frames
 from ..models.projectile import ARROW_7_3_4, ProjectileCase
 from ..ocp import OptimalControlProblem, ProblemError, Solution
 from ..units import convert
-from .base import ELEVATION_LIMITS, LaunchSolvers, check_line_of_sight, check_wind, converged, failure
+from .base import ELEVATION_LIMITS, LaunchSolvers, check_line_of_sight, check_wind, converged, failure, record
 
 __all__ = ["ProjectileLaunch", "LaunchResult", "launch_state"]
 
@@ -110,6 +110,16 @@ class LaunchResult:
         if self.solution is None:
             raise ValueError("no solution to verify: " + self.message)
         return self.solution.verify().final_residuals["height"]
+
+    def record(self) -> dict:
+        """The answer as a JSON record (degrees, seconds, ft/s, yards, inches; ``None`` where no number).
+
+        ``miss_in`` is the height of the answer re-simulated with CVODES above the target
+        at the target range (negative: below it); :meth:`miss` is the residual of the
+        final condition on z_f (positive down), hence the sign.
+        """
+        miss_ft = -self.miss() if self.success else math.nan
+        return record(self, miss_ft, self.theta, self.alpha)
 
 
 class ProjectileLaunch(LaunchSolvers):
@@ -324,8 +334,9 @@ class ProjectileLaunch(LaunchSolvers):
 
         The NLP starts from the longest of the flights of :meth:`scan` (a start computed
         from the arguments alone), and if that fails, from the next longest; the answer is
-        kept for the same data, so a repeated call returns it without a solve. A result with ``success=False`` says only that the optimum was not
-        found: its message gives the longest scanned flight, a lower bound of the range.
+        kept for the same data, so a repeated call returns it without a solve. A result
+        with ``success=False`` says only that the optimum was not found: its message gives
+        the longest scanned flight, a lower bound of the range.
 
         Parameters
         ----------
@@ -382,9 +393,10 @@ class ProjectileLaunch(LaunchSolvers):
                   arc: str = "low", solver: str | None = None) -> LaunchResult:
         """Launch elevation that puts the projectile at ``height`` at ``range``.
 
-        The low arc is first solved directly from the vacuum flight (a start computed from
-        the arguments alone: the answer does not depend on earlier calls), then checked to lie on the low arc (raising the target raises θ0,
-        ``dθ0/dH > 0``). Only when that fails, and always for the high arc, the maximum
+        The low arc is first solved directly from the reference shot of its mesh, then from
+        the vacuum flight (starts computed from the arguments alone: the answer does not
+        depend on earlier calls), then checked to lie on the low arc (raising the target
+        raises θ0, ``dθ0/dH > 0``). Only when that fails, and always for the high arc, the maximum
         range and the envelope angle at ``range`` are computed (and cached) to bound
         the arc. A target is reported unreachable only when that is proven: beyond a
         converged maximum range, or above a converged envelope. A pre-check that does
