@@ -32,6 +32,7 @@ def fresh():
     return _subprocess()
 
 
+@pytest.mark.slow
 def test_every_launch_answer_is_the_same_in_any_order_and_process(fresh):
     assert set(fresh) == set(answers.CALLS)
     shared = answers.objects()
