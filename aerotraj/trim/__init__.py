@@ -51,7 +51,7 @@ from .guess import _initial
 from .messages import _describe
 from .nearest import _limited
 from .point import TrimPoint, TrimSweep, _point
-from .problem import _problem, _solved
+from .problem import _PointMassProblem, _problem, _solved
 from .thrust import _default_limits
 
 __all__ = ["Level", "Climb", "Turn", "Sideslip", "PullUp", "TrimPoint", "TrimSweep", "trim", "trim_sweep",
@@ -66,7 +66,8 @@ def _limits_of(model: Model, limits: Limits | None, condition, pv) -> Limits:
     return _default_limits(model, condition.h, dict(zip(model.parameter_names, pv)))
 
 
-def trim(model: Model, condition, *, guess=None, limits: Limits | None = None, p=None) -> TrimPoint:
+def trim(model: Model, condition, *, guess=None, limits: Limits | None = None, p=None,
+         mass: float | None = None) -> TrimPoint:
     """Trim ``model`` in a steady flight condition, within limits.
 
     Parameters
@@ -74,7 +75,9 @@ def trim(model: Model, condition, *, guess=None, limits: Limits | None = None, p
     model : Model
         A 12-state Euler or 13-state quaternion rigid-body model with four controls
         (elevator, aileron, rudder, thrust), such as
-        :func:`~aerotraj.models.aircraft.aircraft_model`.
+        :func:`~aerotraj.models.aircraft.aircraft_model`; or a point-mass model
+        (:func:`~aerotraj.models.point_mass.point_mass_model`), trimmed in Level or
+        Climb for α and the throttle (and the bank, zero, in 3-D) with ``V̇ = γ̇ = 0``.
     condition : Level, Climb, Turn, Sideslip or PullUp
         The steady flight (model units; angles in radians).
     guess : TrimPoint or mapping, optional
@@ -88,6 +91,9 @@ def trim(model: Model, condition, *, guess=None, limits: Limits | None = None, p
         available applied: this lifts it).
     p : mapping or sequence, optional
         Parameter overrides (``{"W": 2500.0}``); the rest take their defaults.
+    mass : float, optional
+        The mass of a point-mass model [kg or slug] (its state ``m``; required there).
+        A rigid body's weight is its parameter ``W``.
 
     Returns
     -------
@@ -115,7 +121,7 @@ def trim(model: Model, condition, *, guess=None, limits: Limits | None = None, p
     problem = _problem(model, condition.kind)
     pv = problem.default_p if p is None and problem.default_p is not None else model.parameter_vector(p)
     limits = _limits_of(model, limits, condition, pv)
-    cp = np.r_[condition.vector(), pv]
+    cp = np.r_[condition.vector(), pv, _mass(problem, mass)]
     z0 = _initial(problem, condition, pv, guess)
     try:
         _check_guards(problem, problem.evaluate(z0, cp)[4], condition)  # the condition itself
@@ -150,6 +156,19 @@ def trim(model: Model, condition, *, guess=None, limits: Limits | None = None, p
                     z_guess=z0 if converged else None)
 
 
+def _mass(problem, mass) -> list[float]:
+    """``[mass]`` for a point-mass model (required), ``[]`` for a rigid body (refused)."""
+    if not isinstance(problem, _PointMassProblem):
+        if mass is not None:
+            raise TrimError(f"mass= is for point-mass models; the weight of model {problem.model.name!r} is its "
+                            f"parameter W: give p={{'W': ...}}")
+        return []
+    if mass is None:
+        raise TrimError(f"trim of the point-mass model {problem.model.name!r} needs mass= "
+                        f"[{problem.model.var('m').unit}], the mass m it flies at")
+    return [_finite_positive("trim", "mass", mass)]
+
+
 def _below_singular_speed(model, condition, limits, p) -> TrimPoint | None:
     """A speed so low the model is singular there (``V -> 0``) is first of all below the stall.
 
@@ -178,7 +197,7 @@ def _check_guards(problem, values, condition):
 
 
 def trim_sweep(model: Model, conditions: Sequence, *, guess=None, limits: Limits | None = None,
-               p=None, progress=None) -> TrimSweep:
+               p=None, progress=None, mass: float | None = None) -> TrimSweep:
     """Trim a sequence of conditions, each started from its neighbour's trim.
 
     Parameters
@@ -187,7 +206,7 @@ def trim_sweep(model: Model, conditions: Sequence, *, guess=None, limits: Limits
         As for :func:`trim`.
     conditions : sequence of conditions
         E.g. ``[Level(V, 0.0) for V in speeds]``; ordered so that neighbours are close.
-    guess, limits, p
+    guess, limits, p, mass
         As for :func:`trim`; ``guess`` starts the first point only.
     progress : callable, optional
         ``progress(done, total)`` after each point (a console progress bar).
@@ -199,7 +218,7 @@ def trim_sweep(model: Model, conditions: Sequence, *, guess=None, limits: Limits
     """
     points, start = [], guess
     for condition in conditions:
-        point = trim(model, condition, guess=start, limits=limits, p=p)
+        point = trim(model, condition, guess=start, limits=limits, p=p, mass=mass)
         points.append(point)
         if point.success:
             start = point

@@ -1,9 +1,9 @@
 """The starting point of the trim's Newton iteration: a default guess, or the caller's.
 
-The default is the stability axes of the reference flight and a point-mass turn:
+The default for a rigid body is the stability axes of the reference flight and a point-mass turn:
 α = 0, θ = γ, and for a turn the bank and rate of a point mass, ``tan φ = V Ω/g`` and
 ``n = cos γ/cos φ`` (so ``Ω = g tan φ/V``), with thrust a tenth of the weight plus the
-climb's share, ``T = W (0.1 + sin γ)``. A caller's guess is a neighbouring
+climb's share, ``T = W (0.1 + sin γ)``; for a point-mass model α = 3° and half throttle. A caller's guess is a neighbouring
 :class:`~aerotraj.trim.point.TrimPoint` (warm start) or some of the unknowns by name.
 """
 
@@ -16,14 +16,16 @@ import numpy as np
 
 from .conditions import CONDITION_ENTRIES, TrimError, _Condition, _finite
 from .point import TrimPoint
-from .problem import _TrimProblem
+from .problem import _PointMassProblem, _TrimProblem
 
 __all__: list[str] = []          # package-internal: the starting points of aerotraj.trim.trim
 
 
 def _default_guess(problem: _TrimProblem, condition: _Condition, p: np.ndarray) -> np.ndarray:
     """α = 0 (stability axes of the reference), θ = γ, bank and rate of a point-mass turn,
-    thrust a tenth of the weight plus W sin γ."""
+    thrust a tenth of the weight plus W sin γ; a point mass starts at α = 3°, half throttle."""
+    if isinstance(problem, _PointMassProblem):
+        return np.array([{"alpha": math.radians(3.0), "throttle": 0.5}.get(n, 0.0) for n in problem.unknown_names])
     model = problem.model
     par = dict(zip(model.parameter_names, p))
     W, g = par["W"], par["g"]

@@ -26,11 +26,12 @@ FAILED_ADVICE = ("try a guess= close to the expected trim, a condition nearer th
 
 
 def _speed_unit(model: Model) -> str:
-    return model.var("u").unit
+    return model.var("u" if "u" in model.state_names else "V").unit
 
 
 def _describe(model: Model, c) -> str:
-    speed = f"V = {c.V:.6g} {_speed_unit(model)}, h = {c.h:.6g} {model.var('x_f').unit}"
+    length = model.var("x_f" if "x_f" in model.state_names else "h").unit
+    speed = f"V = {c.V:.6g} {_speed_unit(model)}, h = {c.h:.6g} {length}"
     if isinstance(c, Level):
         return f"level flight at {speed}"
     if isinstance(c, Climb):
@@ -55,10 +56,13 @@ def _limit_text(model: Model, name: str, limits: Limits) -> str:
         "da_max": f"the aileron reaches its ±{deg(limits.da_max):.4g}° limit (da_max)",
         "dr_max": f"the rudder reaches its ±{deg(limits.dr_max):.4g}° limit (dr_max)",
         "T_min": "the thrust would have to be negative (thrust >= 0)",
+        "throttle_min": "the throttle would have to be negative (throttle >= 0)",
+        "throttle_max": "the throttle reaches full thrust (throttle <= 1)",
         "T_max": (f"the thrust reaches its limit T_max = {limits.T_max:g} {model.var('T').unit}"
                   if limits.T_max is not None else "the thrust limit"),
     }
-    for angle, what in (("beta", "sideslip"), ("phi", "bank angle"), ("theta", "elevation angle")):
+    for angle, what in (("beta", "sideslip"), ("phi", "bank angle"), ("theta", "elevation angle"),
+                        ("mu", "bank angle")):
         texts[f"{angle}_min"] = texts[f"{angle}_max"] = f"the {what} reaches ±{deg(_NEAR_90):.0f}°"
     return texts.get(name, name)
 

@@ -30,7 +30,7 @@ def _varied_entry(condition, limiting) -> str:
     """Which condition entry to move to find the nearest trim within the limits.
 
     ``limiting`` lists the names of the limits the trim breaks (empty: Newton failed);
-    any lateral one makes a sideslip move its β, any thrust one a climb its γ."""
+    any lateral one makes a sideslip move its β, any thrust (or throttle) one a climb its γ."""
     if isinstance(condition, Turn):
         return condition.kind
     if isinstance(condition, PullUp):
@@ -38,7 +38,7 @@ def _varied_entry(condition, limiting) -> str:
     lateral = {"da_max", "dr_max", "beta_min", "beta_max", "phi_min", "phi_max"}
     if isinstance(condition, Sideslip) and (not limiting or lateral.intersection(limiting)):  # none: Newton failed
         return "beta"
-    if isinstance(condition, Climb) and {"T_min", "T_max"}.intersection(limiting):
+    if isinstance(condition, Climb) and {"T_min", "T_max", "throttle_min", "throttle_max"}.intersection(limiting):
         return "gamma"
     return "V"
 

@@ -147,7 +147,7 @@ class TrimPoint:
         if not self.success:
             raise TrimError(f"no sensitivity at a failed trim ({self.message})")
         problem = _problem(self.model, self.condition.kind)
-        return problem.sensitivity(self._z, self.condition, self.p_vector, wrt)
+        return problem.sensitivity(self._z, self.condition, problem.q_vector(self.p, self.x), wrt)
 
     def to_dict(self) -> dict:
         """Plain-JSON summary: condition, success, message, states, controls, outputs, residuals."""
@@ -218,7 +218,7 @@ def _point(problem, condition, z, cp, limits, success, status, message, stats, l
     return TrimPoint(model=model, condition=condition, x=dict(zip(model.state_names, x.tolist())),
                      u=dict(zip(model.control_names, u.tolist())),
                      p=dict(zip(model.parameter_names, cp[len(CONDITION_ENTRIES):].tolist())),
-                     outputs=dict(zip(model.output_names, y.tolist())), psi_dot=float(z[4]),
+                     outputs=dict(zip(model.output_names, y.tolist())), psi_dot=problem.psi_dot(z),
                      residuals=dict(zip(problem.residual_names, r.tolist())), success=success, status=status,
                      message=message, stats=stats, limits=limits, limiting=tuple(limiting),
                      achievable=achievable, _z=z)

@@ -72,13 +72,13 @@ _CACHE: "weakref.WeakKeyDictionary[Model, dict]" = weakref.WeakKeyDictionary()
 def _problem(model: Model, kind: str) -> "_TrimProblem":
     per_model = _CACHE.setdefault(model, {})
     if kind not in per_model:
-        per_model[kind] = _TrimProblem(model, kind)
+        per_model[kind] = (_PointMassProblem if _is_point_mass(model) else _TrimProblem)(model, kind)
     return per_model[kind]
 
 
 def _limit_name(name: str, side: str) -> str:
-    if name == "alpha":
-        return f"alpha_{side}"
+    if name in ("alpha", "throttle"):
+        return f"{name}_{side}"
     if name == "T":
         return "T_min" if side == "min" else "T_max"
     if name in ("de", "da", "dr"):
@@ -93,7 +93,8 @@ class _TrimProblem:
         names = model.state_names
         if names not in (_EULER, _QUATERNION):
             raise TrimError(f"trim needs a 12-state Euler or 13-state quaternion rigid-body model "
-                            f"(states {', '.join(_EULER)}); model {model.name!r} has states "
+                            f"(states {', '.join(_EULER)}) or a point-mass model "
+                            f"(aerotraj.models.point_mass_model); model {model.name!r} has states "
                             f"{', '.join(names)}")
         if model.nu != 4:
             raise TrimError(f"trim solves for the attitude and 4 controls (elevator, aileron, rudder, "
@@ -101,9 +102,8 @@ class _TrimProblem:
         if "beta" not in model.output_names or (kind == "load_factor" and "n" not in model.output_names):
             raise TrimError(f"model {model.name!r} lacks the output 'beta'"
                             f"{' or n' if kind == 'load_factor' else ''} the trim conditions use")
-        self.model, self.kind = model, kind
-        self.unknown_names = ATTITUDE_UNKNOWNS + model.control_names
-        z, c = ca.SX.sym("z", len(self.unknown_names)), ca.SX.sym("c", len(CONDITION_ENTRIES))
+        unknown_names = ATTITUDE_UNKNOWNS + model.control_names
+        z, c = ca.SX.sym("z", len(unknown_names)), ca.SX.sym("c", len(CONDITION_ENTRIES))
         alpha, beta_e, phi, theta, psi_dot = ca.vertsplit(z[:5])
         V, h, gamma, beta_c = c[0], c[1], c[2], c[3]
         u, v, w = frames.body_velocity(V, alpha, beta_e, "experimental")          # 7.1.13-15
@@ -123,18 +123,26 @@ class _TrimProblem:
         out = dict(zip(model.output_names, ca.vertsplit(y)))
         sin_gamma = -ca.mtimes(frames.body_to_earth(phi, theta, 0)[2, :], ca.vertcat(u, v, w)) / V
         var, entry = _KIND_EQUATION[kind]
-        last = (out["n"] if var == "n" else z[self.unknown_names.index(var)]) - c[CONDITION_ENTRIES.index(entry)]
+        last = (out["n"] if var == "n" else z[unknown_names.index(var)]) - c[CONDITION_ENTRIES.index(entry)]
         if kind in ("straight", "pull_up"):
             lateral, lateral_name = out["beta"] - beta_c, "beta"
         else:   # coordinated: no side force, F_y/m = r u − p w − g S_φ C_θ = 0 where v̇ = 0 (7.2.20)
             lateral, lateral_name = (r_ * u - p_ * w) / g - ca.sin(phi) * ca.cos(theta), "side_force"
         G = ca.vertcat(xdot[:3] / g, xdot[3:6] * V / g, sin_gamma - ca.sin(gamma), lateral, last)
-        self.residual_names = ("u_dot", "v_dot", "w_dot", "p_dot", "q_dot", "r_dot", "gamma", lateral_name,
-                               {"psi_dot": "psi_dot", "phi": "bank", "n": "load_factor"}[var])
-        self._z, self._c, self._G = z, c, G
+        residual_names = ("u_dot", "v_dot", "w_dot", "p_dot", "q_dot", "r_dot", "gamma", lateral_name,
+                          {"psi_dot": "psi_dot", "phi": "bank", "n": "load_factor"}[var])
+        self._equations(model, kind, unknown_names, residual_names, z, c, model.p, G, x, controls, y, psi_dot)
+
+    def _equations(self, model, kind, unknown_names, residual_names, z, c, q, G, x, controls, y, psi_dot):
+        """Set up the solvers of ``G(z, c, q) = 0``: ``q`` the symbols after the condition
+        (the model's parameters, and the mass of a point-mass model); ``x, controls, y`` the
+        state, controls and outputs at the unknowns ``z``."""
+        self.model, self.kind = model, kind
+        self.unknown_names, self.residual_names = unknown_names, residual_names
+        self._z, self._c, self._q, self._G = z, c, q, G
         self._xuy = ca.vertcat(x, controls, y, psi_dot)
-        self.result_names = names + model.control_names + model.output_names + ("psi_dot",)
-        cp = ca.vertcat(c, model.p)
+        self.result_names = model.state_names + model.control_names + model.output_names + ("psi_dot",)
+        cp = ca.vertcat(c, q)
         self.G = ca.Function("trim_residual", [z, cp], [G])
         self.newton = ca.rootfinder("trim_newton", "newton", self.G,
                                     {"error_on_fail": False, "abstol": NEWTON_TOL, "max_iter": 50})
@@ -142,6 +150,7 @@ class _TrimProblem:
                                ca.vertcat(model.x, model.u, model.s), ca.vertcat(x, controls, 0))
         #: (x, u, y, G, guards) at the unknowns z: everything a TrimPoint needs, in one call
         self.post = ca.Function("trim_point", [z, cp], [x, controls, y, G, guards])
+        self._psi_dot = ca.Function("trim_psi_dot", [z], [psi_dot])
         try:                  # the default parameter vector, checked once (None: some have no default)
             self.default_p = model.parameter_vector()
         except ModelInputError:
@@ -149,6 +158,10 @@ class _TrimProblem:
         self._nearest: dict[int, ca.Function] = {}
         self._sens: ca.Function | None = None
         self._bounds: dict[Limits, tuple] = {}
+
+    def psi_dot(self, z) -> float:
+        """The turn rate ψ̇ [rad/s] at the unknowns ``z``."""
+        return float(self._psi_dot(z))
 
     def evaluate(self, z, cp) -> list[np.ndarray]:
         """x, u, y, scaled residuals G and guard values at the unknowns z."""
@@ -161,8 +174,10 @@ class _TrimProblem:
             lo = np.full(len(self.unknown_names), -np.inf)
             hi = np.full(len(self.unknown_names), np.inf)
             for i, name in enumerate(self.unknown_names):
-                if name in ("beta", "phi", "theta"):
+                if name in ("beta", "phi", "theta", "mu"):
                     lo[i], hi[i] = -_NEAR_90, _NEAR_90
+                elif name == "throttle":
+                    lo[i], hi[i] = 0.0, 1.0
                 elif name == "alpha":
                     lo[i], hi[i] = limits.alpha_min, limits.alpha_max
                 elif name in ("de", "da", "dr"):
@@ -200,33 +215,91 @@ class _TrimProblem:
         """Ipopt: the condition entry c[k] closest to the request with a trim within bounds."""
         if k not in self._nearest:
             ck = ca.SX.sym("ck")
-            c_req, p = ca.SX.sym("c_req", len(CONDITION_ENTRIES)), ca.SX.sym("p", self.model.np)
+            c_req, p = ca.SX.sym("c_req", len(CONDITION_ENTRIES)), ca.SX.sym("p", self._q.numel())
             c = ca.vertcat(c_req[:k], ck, c_req[k + 1:])
             scale = ca.fmax(ca.fabs(c_req[k]), 1.0) if CONDITION_ENTRIES[k] in ("V", "h") else 1.0
             nlp = {"x": ca.vertcat(self._z, ck), "p": ca.vertcat(c_req, p),
                    "f": ((ck - c_req[k]) / scale) ** 2,
-                   "g": ca.substitute(self._G, ca.vertcat(self._c, self.model.p), ca.vertcat(c, p))}
+                   "g": ca.substitute(self._G, ca.vertcat(self._c, self._q), ca.vertcat(c, p))}
             self._nearest[k] = ca.nlpsol(f"trim_nearest_{CONDITION_ENTRIES[k]}", "ipopt", nlp, {
                 "print_time": False, "ipopt.print_level": 0, "ipopt.sb": "yes", "ipopt.tol": 1e-12,
                 "ipopt.constr_viol_tol": 1e-12, "ipopt.max_iter": 500})
         return self._nearest[k]
 
     # -- sensitivities ----------------------------------------------------------------------
+    @property
+    def q_names(self) -> tuple[str, ...]:
+        """Names of the values after the condition in ``cp``: the model's parameters."""
+        return self.model.parameter_names
+
+    def q_vector(self, p: dict, x: dict) -> np.ndarray:
+        """The values after the condition in ``cp`` from a trim's parameters and states by name."""
+        return np.array([p[n] for n in self.q_names])
+
     def sensitivity(self, z, condition, p, wrt: str) -> dict[str, float]:
-        """d(name)/d(wrt) for every entry of :attr:`result_names` at the trim ``z``."""
+        """d(name)/d(wrt) for every entry of :attr:`result_names` at the trim ``z`` (``p``: :meth:`q_vector`)."""
         if self._sens is None:
-            cp = ca.vertcat(self._c, self.model.p)
+            cp = ca.vertcat(self._c, self._q)
             self._sens = ca.Function("trim_sensitivity", [self._z, cp], [
                 ca.jacobian(self._G, self._z), ca.jacobian(self._G, cp),
                 ca.jacobian(self._xuy, self._z), ca.jacobian(self._xuy, cp)])
         if wrt in condition.given:
             col = CONDITION_ENTRIES.index(wrt)
-        elif wrt in self.model.parameter_names:
-            col = len(CONDITION_ENTRIES) + self.model.parameter_names.index(wrt)
+        elif wrt in self.q_names:
+            col = len(CONDITION_ENTRIES) + self.q_names.index(wrt)
         else:
             raise TrimError(f"sensitivity wrt {wrt!r}: give a field of the {type(condition).__name__} "
                             f"condition ({', '.join(condition.given)}) or a parameter "
-                            f"({', '.join(self.model.parameter_names)})")
+                            f"({', '.join(self.q_names)})")
         Gz, Gc, Qz, Qc = (np.asarray(m) for m in self._sens(z, np.r_[condition.vector(), p]))
         dz = -np.linalg.solve(Gz, Gc[:, col])
         return dict(zip(self.result_names, (Qz @ dz + Qc[:, col]).tolist()))
+
+
+#: The states of the point-mass models (aerotraj.models.point_mass), 2-D and 3-D.
+_POINT_MASS = (("r", "h", "V", "gamma", "m"), ("r", "y", "h", "V", "gamma", "psi", "m"))
+
+
+def _is_point_mass(model: Model) -> bool:
+    return model.state_names in _POINT_MASS
+
+
+class _PointMassProblem(_TrimProblem):
+    """Steady straight flight of a point-mass model: ``V̇ = γ̇ (= ψ̇) = 0`` at given V, h, γ and mass.
+
+    The unknowns are the angle of attack and the throttle (and the bank ``mu`` in 3-D,
+    which straight flight sets to zero); the equations are the flight-path equations
+    PM.1–PM.3 of :mod:`aerotraj.models.point_mass` scaled like the rigid body's,
+    ``V̇/g0`` and ``V γ̇/g0`` (``V ψ̇/g0``). The state is ``r = y = ψ = 0`` at the
+    condition's h, V and γ with the mass given to :func:`~aerotraj.trim.trim` (the last
+    entry of ``cp``, after the parameters).
+    """
+
+    def __init__(self, model: Model, kind: str):
+        if kind != "straight":
+            raise TrimError(f"a point-mass model trims in steady straight flight (Level or Climb); "
+                            f"model {model.name!r} cannot be trimmed in a {kind.replace('_', ' ')} condition")
+        three = len(model.state_names) == 7
+        unknown_names = ("alpha", "mu", "throttle") if three else ("alpha", "throttle")
+        z, c = ca.SX.sym("z", len(unknown_names)), ca.SX.sym("c", len(CONDITION_ENTRIES))
+        mass = ca.SX.sym("m")
+        V, h, gamma = c[0], c[1], c[2]
+        x = ca.vertcat(0, 0, h, V, gamma, 0, mass) if three else ca.vertcat(0, h, V, gamma, mass)
+        controls = z
+        xdot = dict(zip(model.state_names, ca.vertsplit(
+            ca.substitute(model.rhs, ca.vertcat(model.x, model.u), ca.vertcat(x, controls)))))
+        y = ca.substitute(model.y, ca.vertcat(model.x, model.u, model.s), ca.vertcat(x, controls, 0))
+        g = model["g0"]
+        rates = ("V", "gamma", "psi") if three else ("V", "gamma")
+        G = ca.vertcat(xdot["V"] / g, *(xdot[k] * V / g for k in rates[1:]))
+        self._equations(model, kind, unknown_names, tuple(f"{k}_dot" for k in rates), z, c,
+                        ca.vertcat(model.p, mass), G, x, controls, y, ca.SX(0))
+
+    @property
+    def q_names(self) -> tuple[str, ...]:
+        """The model's parameters and the mass ``m``."""
+        return self.model.parameter_names + ("m",)
+
+    def q_vector(self, p: dict, x: dict) -> np.ndarray:
+        """The parameters and the mass of a trim, by name."""
+        return np.r_[[p[n] for n in self.model.parameter_names], x["m"]]
