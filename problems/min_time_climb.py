@@ -108,7 +108,6 @@ assert abs(time / MIN_TIME_DYMOS - 1.0) < 0.01
 path = sol.resample(401)
 fig = climb_figure({"minimum time": path}, title=f"Bryson's minimum time to climb: {time:.1f} s")
 show_or_save(fig, out, "min_time_climb.png")
-dive = path["h"][np.argmax(path["h"][: np.argmax(path["mach"] > 1.0)])] - np.min(
-    path["h"][np.argmax(path["mach"] > 0.95):np.argmax(path["mach"] > 1.05) + 1])
-print(f"transonic dive: {dive:.0f} m of height traded for speed; largest α "
+dive = np.max(np.maximum.accumulate(path["h"]) - path["h"])      # the deepest descent from a peak
+print(f"transonic dive: {dive:.0f} m of height traded for speed; largest |α| "
       f"{math.degrees(np.max(np.abs(path['alpha']))):.2f}°")

@@ -184,3 +184,29 @@ def test_navion_glide_reaches_the_energy_bound_of_a_steady_glide(outputs):
     CL, CD, _ = navion_coefficients(alpha, de)
     bound = CL / CD * (3000.0 + (176.0**2 - V_end**2) / (2.0 * G))
     assert 0.985 * bound < distance < 1.005 * bound, (distance, bound)     # 99.0 % here; 97.9 % at α ≤ 9°
+
+
+#: dymos's minimum time to climb (examples/min_time_climb, test_ex_min_time_climb.py: 321.0 s).
+DYMOS_MIN_TIME = 321.0
+
+
+def test_min_time_climb_lands_within_1_percent_of_dymos_and_passes_verify(outputs):
+    stdout, _ = outputs("min_time_climb.py")
+    assert number(r"minimum time to climb ([\d.]+) s", stdout) == pytest.approx(DYMOS_MIN_TIME, rel=0.01)
+    assert number(r"largest local defect ([\d.e+-]+) \(relative\)", stdout) < 1e-5
+    assert "mesh refinement met tol=1e-06" in stdout
+    assert number(r"transonic dive: (\d+) m", stdout) > 500.0       # the energy climb dives through Mach 1
+
+
+def test_min_fuel_climb_saves_fuel_and_its_final_mass_is_what_cvodes_flies(outputs):
+    stdout, _ = outputs("min_fuel_climb.py")
+    t_fast = number(r"minimum time: ([\d.]+) s, fuel", stdout)
+    fuel_fast = number(r"minimum time: [\d.]+ s, fuel ([\d.]+) kg", stdout)
+    t_frugal = number(r"minimum fuel: ([\d.]+) s, fuel", stdout)
+    fuel_frugal = number(r"minimum fuel: [\d.]+ s, fuel ([\d.]+) kg", stdout)
+    assert t_fast == pytest.approx(DYMOS_MIN_TIME, rel=0.01)
+    assert fuel_frugal < fuel_fast and t_frugal > t_fast
+    simulated = number(r"final mass simulated ([\d.]+) kg", stdout)
+    optimum = number(r"final mass simulated [\d.]+ kg, optimum ([\d.]+) kg", stdout)
+    assert simulated == pytest.approx(optimum, abs=0.05)
+    assert optimum == pytest.approx(19030.468 - fuel_frugal, abs=0.2)
