@@ -222,6 +222,7 @@ def test_linearization_at_a_steady_climb_matches_finite_differences():
     (dict(CL=lambda s: ca.vertcat(s["alpha"], 1), CD=0.02, isp=1000.0), "CL= must be a scalar"),
     (dict(CL=lambda s: "lots", CD=0.02, isp=1000.0), "CL= must be a number"),
     (dict(CL=0.1, CD=0.02, isp=-3.0), "isp must be a positive"),
+    (dict(CL=0.1, CD=0.02, isp=math.nan), r"isp \[s\] must be finite"),
 ])
 def test_a_missing_or_malformed_field_is_named(kwargs, field):
     with pytest.raises(ModelInputError, match=field.replace("(", r"\(").replace(".", r"\.")):
@@ -229,7 +230,8 @@ def test_a_missing_or_malformed_field_is_named(kwargs, field):
 
 
 @pytest.mark.parametrize("kwargs, message", [
-    (dict(S=0.0), "S must be a positive"), (dict(dimensions=4), "dimensions must be 2 or 3"),
+    (dict(S=0.0), "S must be a positive"), (dict(S="big"), "S .m.2. must be a number"),
+    (dict(dimensions=4), "dimensions must be 2 or 3"),
     (dict(gravity="round"), "gravity must be"), (dict(units="imperial"), "units must be"),
 ])
 def test_bad_options_are_refused(kwargs, message):

@@ -31,13 +31,13 @@ called on the signals: ``thrust=lambda s: T_max(s["mach"], s["h"])``.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Callable, Mapping, Union
 
 import casadi as ca
 
 from .. import atmosphere
+from .._checks import finite_number
 from ..model import Guard, Model, ModelInputError, Var, make_model
 
 __all__ = ["PointMassModel", "point_mass_model", "SIGNALS"]
@@ -284,10 +284,7 @@ def point_mass_model(*, thrust: Spec, S: float, CL: Spec | None = None, CD: Spec
 
 
 def _positive(name: str, value, unit: str) -> float:
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise ModelInputError(f"point_mass_model: {name} must be a number [{unit}], got {value!r}") from None
-    if not (math.isfinite(value) and value > 0):
-        raise ModelInputError(f"point_mass_model: {name} must be a positive finite number [{unit}], got {value!r}")
+    value = finite_number(value, f"point_mass_model: {name} [{unit}]", ModelInputError)
+    if not value > 0:
+        raise ModelInputError(f"point_mass_model: {name} must be a positive number [{unit}], got {value!r}")
     return value

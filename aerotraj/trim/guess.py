@@ -1,9 +1,10 @@
 """The starting point of the trim's Newton iteration: a default guess, or the caller's.
 
-The default for a rigid body is the stability axes of the reference flight and a point-mass turn:
-α = 0, θ = γ, and for a turn the bank and rate of a point mass, ``tan φ = V Ω/g`` and
-``n = cos γ/cos φ`` (so ``Ω = g tan φ/V``), with thrust a tenth of the weight plus the
-climb's share, ``T = W (0.1 + sin γ)``; for a point-mass model α = 3° and half throttle. A caller's guess is a neighbouring
+For a rigid body the default is the stability axes of the reference flight and a
+point-mass turn: α = 0, θ = γ, and for a turn the bank and rate of a point mass,
+``tan φ = V Ω/g`` and ``n = cos γ/cos φ`` (so ``Ω = g tan φ/V``), with thrust a tenth of
+the weight plus the climb's share, ``T = W (0.1 + sin γ)``; for a point-mass model
+α = 3° and half throttle. A caller's guess is a neighbouring
 :class:`~aerotraj.trim.point.TrimPoint` (warm start) or some of the unknowns by name.
 """
 
