@@ -6,7 +6,9 @@ A trim is a state and control set at which the body-axis accelerations vanish,
 trim equations for the attitude and the four controls by Newton's method, within the
 limits; :func:`trim_sweep` trims a sequence of conditions, each warm-started from its
 neighbour. Sensitivities follow from the implicit function theorem,
-``dz/dc = −G_z⁻¹ G_c`` (:meth:`TrimPoint.sensitivity`).
+``dz/dc = −G_z⁻¹ G_c`` (:meth:`TrimPoint.sensitivity`). A point-mass model
+(:func:`aerotraj.models.point_mass_model`) trims in the same way in Level and Climb:
+``V̇ = γ̇ = 0`` (PM.1–PM.2) at the condition and a given mass, for α and the throttle.
 
 The package, one job a module (each imports only those listed before it):
 
@@ -16,7 +18,8 @@ The package, one job a module (each imports only those listed before it):
 * :mod:`~aerotraj.trim.thrust` — the thrust available at the condition's altitude as
   the default thrust limit;
 * :mod:`~aerotraj.trim.problem` — the trim equations ``G(z, c, p) = 0`` of one model and
-  kind of condition (7.1.13–7.1.15, 7.2.20, 7.3.14, 7.3.17), their scaling, the cached
+  kind of condition (7.1.13–7.1.15, 7.2.20, 7.3.14, 7.3.17; PM.1–PM.3 of a point mass), their
+  scaling, the cached
   Newton solver, the limits' box on the unknowns, the Ipopt problem of the nearest
   feasible condition and the sensitivities;
 * :mod:`~aerotraj.trim.point` — the results, :class:`TrimPoint` and :class:`TrimSweep`;

@@ -30,6 +30,10 @@ deflections, thrust ≥ 0 and ≤ T_max; :class:`~aerotraj.aero.aircraft_data.Li
 within it (:mod:`aerotraj.trim.nearest`), and the sensitivities of the trim to the
 condition or a parameter by the implicit function theorem: with ``G(z, c, p) = 0`` at
 the trim, ``dz/dc = −G_z⁻¹ G_c``.
+
+A point-mass model (:mod:`aerotraj.models.point_mass`) has its own equations
+(:class:`_PointMassProblem`: ``V̇ = γ̇ = 0``, and ``ψ̇ = 0`` in 3-D, for α and the
+throttle, and the bank) on the same solvers, limits box and sensitivities.
 """
 
 from __future__ import annotations
