@@ -18,9 +18,8 @@ The package, one job a module (each imports only those listed before it):
 * :mod:`~aerotraj.trim.thrust` — the thrust available at the condition's altitude as
   the default thrust limit;
 * :mod:`~aerotraj.trim.problem` — the trim equations ``G(z, c, p) = 0`` of one model and
-  kind of condition (7.1.13–7.1.15, 7.2.20, 7.3.14, 7.3.17; PM.1–PM.3 of a point mass), their
-  scaling, the cached
-  Newton solver, the limits' box on the unknowns, the Ipopt problem of the nearest
+  kind of condition (7.1.13–7.1.15, 7.2.20, 7.3.14, 7.3.17; PM.1–PM.3 of a point mass),
+  their scaling, the cached Newton solver, the limits' box on the unknowns, the Ipopt problem of the nearest
   feasible condition and the sensitivities;
 * :mod:`~aerotraj.trim.point` — the results, :class:`TrimPoint` and :class:`TrimSweep`;
 * :mod:`~aerotraj.trim.messages` — the words: condition, limiting constraint, best
