@@ -86,6 +86,7 @@ fuel_fast, fuel_frugal = m0 - fast.final["m"], m0 - frugal.final["m"]
 t_fast, t_frugal = fast.variables["t_f"], frugal.variables["t_f"]
 print(f"minimum time: {t_fast:.2f} s, fuel {fuel_fast:.1f} kg, final mass {fast.final['m']:.1f} kg")
 print(f"minimum fuel: {t_frugal:.2f} s, fuel {fuel_frugal:.1f} kg, final mass {frugal.final['m']:.1f} kg")
+print(f"throttle of the minimum-fuel climb: from {np.min(frugal.resample(401)['throttle']):.6f} to 1")
 print(f"fuel saved {fuel_fast - fuel_frugal:.1f} kg ({1 - fuel_frugal / fuel_fast:.1%}) for "
       f"{t_frugal - t_fast:.1f} s more ({t_frugal / t_fast - 1:.1%})")
 
@@ -116,6 +117,10 @@ assert least_fuel < fuel_frugal < fuel_fast and t_frugal > t_fast
 # %%
 # Plot: two climbs
 # ----------------
+# The frugal climb keeps the throttle at full (the least value along it is printed above):
+# with a fixed I_sp the fuel is ∫ T dt / (g0 I_sp), and it saves fuel by flying where the
+# full thrust is smaller — higher, crossing Mach 1 at 12–14 km instead of in a dive to
+# 7 km — at the cost of a longer climb.
 fig = climb_figure({f"minimum time ({t_fast:.0f} s, {fuel_fast:.0f} kg)": fast.resample(401),
                     f"minimum fuel ({t_frugal:.0f} s, {fuel_frugal:.0f} kg)": path},
                    title="Bryson's interceptor: minimum-time and minimum-fuel climbs")
