@@ -48,7 +48,7 @@ print(model)
 # The question
 # ------------
 # Minimise the final time t_f, from the initial state to h = 20 km, M = 1, γ = 0, with
-# |α| ≤ 8°, 100 m ≤ h ≤ 20 km and 0.1 ≤ M ≤ 1.8 along the way.
+# −8° ≤ α ≤ 8°, 100 m ≤ h ≤ 20 km and 0.1 ≤ M ≤ 1.8 along the way.
 ocp = OptimalControlProblem(model, intervals=30, degree=3)
 t_f = ocp.variable("t_f", guess=350.0, lower=50.0, upper=400.0, unit="s", description="time to climb")
 ocp.span(0.0, t_f)

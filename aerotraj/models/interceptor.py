@@ -15,7 +15,7 @@ engines — in the metric form of the dymos example ``dymos/examples/min_time_cl
   transonic drag rise, straight lines above M = 1.15);
 * reference area S = 49.2386 m², specific impulse 1600 s (fuel flow ``T/(g0 Isp)``);
 * the climb of :data:`CLIMB`: from h = 100 m, V = 135.964 m/s, level, m = 19 030.468 kg
-  to h = 20 km, M = 1, level, with |α| ≤ 8°, 100 m ≤ h ≤ 20 km, 0.1 ≤ M ≤ 1.8.
+  to h = 20 km, M = 1, level, with −8° ≤ α ≤ 8°, 100 m ≤ h ≤ 20 km, 0.1 ≤ M ≤ 1.8.
 
 dymos's test accepts the minimum time within 2 % of 321.0 s ("an externally verified
 solution").
