@@ -5,7 +5,8 @@ and must exit 0 and write its figure. For the examples of the docs set, a printe
 number is checked against a reference that shares nothing with aerotraj: a scipy
 integration of 7.3.35 written out by hand (``test_projectile.rhs_7_3_35``), Bernoulli's
 cycloid, the Navion's trim and glide equations written out by hand from its data file,
-the mode digits of the data file (Nelson's Navion).
+the mode digits of the data file (Nelson's Navion), dymos's published minimum time to
+climb.
 """
 
 import json
