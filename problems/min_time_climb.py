@@ -40,7 +40,7 @@ out = parser.parse_args().out
 # thrust table is a cubic :class:`~aerotraj.tables.Table`: C², so Ipopt's Newton steps
 # see continuous first and second derivatives. With linear lookups the gradient jumps at
 # every breakpoint of the table: a plain Opti transcription with them cycled for 3000
-# iterations between 317 and 325 s without converging (issue 15); scaled by hand it
+# iterations between 317 and 325 s without converging; scaled by hand it
 # converges, in twice the iterations of the smooth table (``benchmarks/tables.py``).
 model = interceptor_model()
 print(model)
