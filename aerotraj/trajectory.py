@@ -314,8 +314,22 @@ class Trajectory:
         return (f"no signal {name!r} in this trajectory{hint}; "
                 f"available: {', '.join(self._names)}")
 
-    def _check_name(self, name, argument):
-        """Raise a helpful KeyError if `name` (given as `argument`) is not a signal."""
+    def check_signal(self, name, argument="name"):
+        """Raise a helpful KeyError if `name`, given as the argument `argument`, is not a signal.
+
+        Parameters
+        ----------
+        name : str
+            The signal name to check.
+        argument : str
+            The caller's argument that gave it, named in the message.
+
+        Raises
+        ------
+        KeyError
+            If there is no such signal; the message names `argument`, close matches and
+            all signals.
+        """
         if name not in self._data:
             raise KeyError(f"{argument}: {self._unknown(name)}")
 
@@ -360,7 +374,7 @@ class Trajectory:
         """
         value = float(value)
         name = self._independent if along is None else along
-        self._check_name(name, "along")
+        self.check_signal(name, "along")
         key = self._data[name]
         if _strict_direction(key) == 0:
             raise ValueError(
@@ -703,15 +717,36 @@ class Trajectory:
             raise ValueError(f"{path}: {err}") from None
 
     # ------------------------------------------------------------------ display
-    def _display(self, name, units):
-        """Signal `name` converted to its display unit `units[name]`, if any."""
-        if name not in units:
+    def values(self, name, unit=None):
+        """Signal `name` in the display unit `unit` (default: as stored).
+
+        Parameters
+        ----------
+        name : str
+            The signal.
+        unit : str, optional
+            Unit to convert to with `aerotraj.units.convert`; None for the stored unit.
+
+        Returns
+        -------
+        numpy.ndarray
+            The samples.
+
+        Raises
+        ------
+        KeyError
+            If there is no such signal.
+        UnitError
+            If `unit` is unknown or of another dimension than the stored unit.
+        """
+        self.check_signal(name)
+        if unit is None:
             return self._data[name]
         try:
-            return convert(self._data[name], self._units[name], units[name])
+            return convert(self._data[name], self._units[name], unit)
         except UnitError as err:
             raise UnitError(f"cannot display signal {name!r} (stored in "
-                            f"{self._units[name]!r}) in {units[name]!r}: {err}") from err
+                            f"{self._units[name]!r}) in {unit!r}: {err}") from err
 
     def plot(self, signals, against=None, units=None, labels=None, axes=None,
              title=None, **line_kw):
@@ -734,7 +769,7 @@ class Trajectory:
         labels : mapping of str to str, optional
             Axis label text by signal name (default its book symbol); the display unit
             is appended in brackets.
-        axes : matplotlib Axes or sequence of Axes, optional
+        axes : Axes or sequence of Axes, optional
             Axes to draw into, one per signal (e.g. to overlay two trajectories);
             default a new figure.
         title : str, optional
@@ -746,7 +781,7 @@ class Trajectory:
 
         Returns
         -------
-        matplotlib.figure.Figure
+        Figure
             The figure holding the panels (never shown; call ``savefig`` or
             ``pyplot.show``).
 
@@ -760,7 +795,7 @@ class Trajectory:
         ValueError
             If `signals` is empty or `axes` does not hold one Axes per signal.
         """
-        from .plotting import plot_signals
+        from .plotting.signals import plot_signals
 
         return plot_signals(self, signals, against=against, units=units, labels=labels, axes=axes,
                             title=title, **line_kw)

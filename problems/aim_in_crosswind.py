@@ -15,11 +15,9 @@ import math
 import sys
 from pathlib import Path
 
-import matplotlib.pyplot as plt
-
 from aerotraj.launch import Launch3D
 from aerotraj.models import ARROW_7_3_4, Wind, launch_state_6dof, projectile6dof_model
-from aerotraj.plotting import show_or_save
+from aerotraj.plotting import show_or_save, views_figure
 from aerotraj.simulate import Stop, simulate
 from aerotraj.units import convert
 
@@ -80,18 +78,10 @@ print(f"  drift if aimed straight: {convert(drift, 'ft', 'in'):.3f} in (lag law 
 # %%
 # Plot: the flight from above and from the side
 # ---------------------------------------------
-fig, (top, side) = plt.subplots(2, 1, figsize=(9, 6.5), sharex=True, layout="constrained")
-x = convert(flight["x_f"], "ft", "yd")
-top.plot(x, convert(flight["y_f"], "ft", "in"), label="flight")
-top.plot([0, x[-1]], [0, convert(R * math.tan(aim.azimuth), "ft", "in")], "--", label="aim line")
-top.set_ylabel("crossrange [in]")
-side.plot(x, convert(-flight["z_f"], "ft", "in"), label="flight")
-side.set_ylabel("height [in]")
-side.set_xlabel("downrange [yd]")
-for ax in (top, side):
-    ax.plot([args.range], [0.0], "kx", markersize=9, label="target")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-top.set_title(f"top view: crosswind {args.crosswind:g} ft/s from the left (arrow toward +y)")
-side.set_title("side view")
+# The re-simulated flight from above (downrange to the right, so the right of the shot,
+# where the wind blows, is downward) and from the side.
+track = {"x_f": flight["x_f"], "y_f": flight["y_f"], "h": -flight["z_f"]}
+fig = views_figure(track, f"aim in a crosswind of {args.crosswind:g} ft/s from the left, target at "
+                   f"{args.range:g} yd", elevation=aim.elevation, azimuth=aim.azimuth, target=(R, 0.0, 0.0),
+                   wind=tuple(wind.at(0.0)))
 show_or_save(fig, out, "aim_in_crosswind.png")

@@ -16,7 +16,6 @@ import math
 from pathlib import Path
 
 import casadi as ca
-import matplotlib.pyplot as plt
 import numpy as np
 
 from aerotraj import OptimalControlProblem
@@ -92,13 +91,11 @@ assert abs(sol.variables["T"] - exact) < 1e-4
 # ------------------------------------------
 path = sol.resample(101)
 phi = np.linspace(0.0, math.pi, 101)
-fig, ax = plt.subplots(figsize=(6.4, 3.8), layout="constrained")
-ax.plot(path["x"], path["y"], lw=2.5, label="collocation (20 intervals)")
+fig = path.plot("y", against="x", labels={"y": "y (down)"}, lw=2.5, label="collocation (20 intervals)",
+                title=f"brachistochrone: T = {sol.variables['T']:.5f} s (cycloid {exact:.5f} s)")
+ax = fig.axes[0]
 ax.plot(r * (phi - np.sin(phi)), r * (1 - np.cos(phi)), "k--", lw=1, label="cycloid x = r(φ − sin φ), y = r(1 − cos φ)")
 ax.invert_yaxis()
-ax.set_aspect("equal")
-ax.set_xlabel("x [ft]")
-ax.set_ylabel("y [ft] (down)")
+ax.set_aspect("equal", adjustable="datalim")
 ax.legend(loc="upper right", fontsize=8)
-ax.set_title(f"brachistochrone: T = {sol.variables['T']:.5f} s (cycloid {exact:.5f} s)")
 show_or_save(fig, out, "brachistochrone.png")

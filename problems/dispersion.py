@@ -24,7 +24,8 @@ import argparse
 import math
 from pathlib import Path
 
-from aerotraj.dispersion import Dispersion, Normal, PlanarLaunch, plot_dispersion
+from aerotraj.dispersion import Dispersion, Normal, PlanarLaunch
+from aerotraj.plotting import dispersion_figure, show_or_save
 from aerotraj.units import convert
 
 parser = argparse.ArgumentParser(description="Monte Carlo dispersion of the Example 7.3.4 arrow at 100 yd")
@@ -80,12 +81,5 @@ assert abs(ratio - 1.0) < 0.03                      # the sampling error of an s
 # ----------------------------------------------------
 fan = study.trajectories(range(30))
 title = f"{result.samples} arrows at 100 yd: σ_V = 3 ft/s, σ_θ = 0.1° (seed {result.seed})"
-if out is None:
-    import matplotlib.pyplot as plt
-
-    plot_dispersion(result, trajectories=fan, target_radius=gold, title=title)
-    plt.show()
-else:
-    out.mkdir(parents=True, exist_ok=True)
-    plot_dispersion(result, out / "dispersion.png", trajectories=fan, target_radius=gold, title=title)
-    print(f"wrote {out / 'dispersion.png'}")
+fig = dispersion_figure(result, trajectories=fan, target_radius=gold, title=title)
+show_or_save(fig, out, "dispersion.png")

@@ -18,11 +18,11 @@ import sys
 from pathlib import Path
 
 import casadi as ca
-import matplotlib.pyplot as plt
+import numpy as np
 
 from aerotraj.model import Var, make_model
 from aerotraj.ocp import MultiPhaseProblem, OptimalControlProblem
-from aerotraj.plotting import show_or_save
+from aerotraj.plotting import phases_figure, show_or_save
 
 parser = argparse.ArgumentParser(description="Goddard's rocket in three phases")
 parser.add_argument("--out", type=Path, help="directory to write the figure into (default: show it)")
@@ -139,8 +139,14 @@ print(f"CVODES re-simulation of every phase: largest state difference {worst:.1e
 # %%
 # Plot: the phases on shared axes
 # -------------------------------
-fig, axes = plt.subplots(3, 1, sharex=True, figsize=(6, 7))
-for name, phase in sol.phases.items():
-    phase.trajectory.plot(["h", "v", "m"], axes=axes, label=name)
-axes[0].set_title("Goddard's rocket: full thrust, singular arc, coast")
+# The thrust is a signal only where it is a control (the singular arc); in the other two
+# phases it is the constant of their model, added as a signal to show all three.
+# The singular arc's thrust saw-tooths from point to point: collocation leaves a singular
+# control weakly determined (the height, the switching times and the states are not).
+thrust = {"burn": TMAX, "coast": 0.0}
+phases = {name: phase.trajectory if name not in thrust else
+          phase.trajectory.with_signals(T=np.full(phase.trajectory.grid.size, thrust[name]),
+                                        descriptions={"T": "thrust"})
+          for name, phase in sol.phases.items()}
+fig = phases_figure(phases, ["T", "h", "v", "m"], "Goddard's rocket: full thrust, singular arc, coast")
 show_or_save(fig, out, "goddard_three_phase.png")

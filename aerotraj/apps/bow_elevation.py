@@ -43,11 +43,11 @@ from ..launch import Launch3D, LaunchResult, ProjectileLaunch, inclined_shot
 from ..models import ARROW_7_3_4
 from ..models.wind import Wind
 from ..ocp.transcription import SOLVERS
+from ..plotting import save_figure, views_figure
 from ..units import convert
 from ._common import (UsageError, add_output_arguments, finite_float, format_table, make_main, open_output,
                       positive_float, publish, reports_errors)
 from .arrow import plot_panels
-from .launch_plots import plot_views
 
 __all__ = ["add_arguments", "run", "main", "add_launch_arguments", "add_wind_arguments", "launch_data",
            "result_json", "plot_flight", "finish", "aim_json"]
@@ -319,9 +319,9 @@ def _run_3d(args: argparse.Namespace, out) -> int:
             with out.path("bow_elevation.png") as tmp:
                 plot_panels(aim.solution.resample(301), tmp, title, target=(aim.distance, aim.height))
             with out.path("bow_elevation_views.png") as tmp:
-                plot_views(aim.track(), tmp, title, elevation=aim.elevation, azimuth=aim.azimuth,
-                           target=(aim.range, aim.crossrange, aim.height), wind=tuple(wind.at(0.0)),
-                           line_of_sight=None if shot is None else shot.inclination)
+                save_figure(views_figure(aim.track(), title, elevation=aim.elevation, azimuth=aim.azimuth,
+                                         target=(aim.range, aim.crossrange, aim.height), wind=tuple(wind.at(0.0)),
+                                         line_of_sight=None if shot is None else shot.inclination), tmp, dpi=110)
     return publish(args, record, text, out, success=aim.success, message=aim.message, prog=PROG)
 
 

@@ -25,8 +25,9 @@ from __future__ import annotations
 import argparse
 import math
 
-from ..dispersion import Dispersion, DispersionError, Normal, SpatialLaunch, plot_dispersion
+from ..dispersion import Dispersion, DispersionError, Normal, SpatialLaunch
 from ..parallel import DistributedUnavailable
+from ..plotting import dispersion_figure, save_figure
 from ..units import convert
 from ._common import (UsageError, add_cluster_arguments, add_output_arguments, check_cluster, count, finite_float,
                       format_table, make_main, open_output, positive_float, progress_bar, publish, reports_errors)
@@ -196,8 +197,10 @@ def run(args: argparse.Namespace) -> int:
     if out is not None:
         fan = study.trajectories(range(min(FAN, result.samples)))
         with out.path("dispersion.png") as tmp:
-            plot_dispersion(result, tmp, trajectories=fan, target_radius=convert(args.target_radius, "in", "ft"),
-                            title=f"{result.samples} arrows at {args.range:g} yd (seed {result.seed})")
+            save_figure(dispersion_figure(result, trajectories=fan,
+                                          target_radius=convert(args.target_radius, "in", "ft"),
+                                          title=f"{result.samples} arrows at {args.range:g} yd (seed {result.seed})"),
+                        tmp, dpi=110)
     return publish(args, record, text, out, prog=PROG)
 
 

@@ -28,7 +28,7 @@ import numpy as np
 
 from ..aero.aircraft_data import load_aircraft
 from ..envelope import flight_envelope
-from ..envelope.plot import plot_envelope, plot_modes
+from ..plotting import envelope_figure, envelope_modes_figure, save_figure
 from ..parallel import DistributedUnavailable
 from ._common import UsageError, add_cluster_arguments, add_output_arguments, check_cluster, finite_float, \
     format_table, open_output, positive_float, progress_bar, publish, reports_errors
@@ -90,9 +90,9 @@ def run(args: argparse.Namespace) -> int:
     if out is not None:
         env.save(out.staging)
         out.adopt()
-        for name, plot in (("envelope.png", plot_envelope), ("modes.png", plot_modes)):
+        for name, figure in (("envelope.png", envelope_figure), ("modes.png", envelope_modes_figure)):
             with out.path(name) as tmp:
-                plot(env, tmp)
+                save_figure(figure(env), tmp, dpi=110)
     return publish(args, result, _report(env), out, success=bool(env.trimmed.any()), prog=PROG,
                    message="no grid point trims in steady level flight within the limits; choose speeds "
                            "between the least and greatest trim speeds above")

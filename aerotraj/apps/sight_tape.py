@@ -21,11 +21,11 @@ import math
 
 from ..launch import Launch3D, sight_tape
 from ..models.wind import Wind
+from ..plotting import save_figure, sight_tape_figure
 from ..units import convert
 from ._common import (UsageError, add_output_arguments, finite_float, format_table, make_main, open_output,
                       positive_float, progress_bar, publish, reports_errors)
 from .bow_elevation import add_launch_arguments, add_wind_arguments, launch_data
-from .launch_plots import plot_tape
 
 __all__ = ["add_arguments", "run", "main", "MAX_MARKS"]
 
@@ -95,7 +95,8 @@ def run(args: argparse.Namespace) -> int:
     message = "; ".join(f"no answer at {convert(m.distance, 'ft', 'yd'):g} yd: {m.aim.message}" for m in failed)
     if out is not None and any(r["elevation_deg"] is not None for r in records):
         with out.path("sight_tape.png") as tmp:
-            plot_tape(records, tmp, f"sight tape, {launch.speed:g} ft/s, crosswind {args.crosswind:g} ft/s")
+            title = f"sight tape, {launch.speed:g} ft/s, crosswind {args.crosswind:g} ft/s"
+            save_figure(sight_tape_figure(records, title), tmp, dpi=110)
     record = {"success": not failed, "message": message or "every mark solved", "marks": records}
     return publish(args, record, "\n".join(lines), out, success=not failed, message=message, prog=PROG)
 

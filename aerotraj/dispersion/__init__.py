@@ -11,7 +11,8 @@ in the range domain, 7.3.37, so each flight ends at the target plane) by the com
 chunks in this process or on Dask workers, reproducible from the seed however it is
 split. The result (:class:`DispersionResult`) holds each sample's impact height,
 crossrange, time of flight, speed and angle at the target plane, with summaries, the
-impact ellipse and the probability of hitting a target circle; :meth:`Dispersion.linear`
+impact ellipse and the probability of hitting a target circle (its figure:
+:func:`aerotraj.plotting.dispersion_figure`); :meth:`Dispersion.linear`
 is the linear-covariance estimate from the exact sensitivities beside it.
 
 Example::
@@ -25,12 +26,10 @@ Example::
 """
 
 from .distributions import BLOCK, Distribution, Normal, Samples, Uniform, draw
-from .plot import plot_dispersion
 from .launches import UNITS, VARIABLES, DispersionError, Launch, PlanarLaunch, SpatialLaunch
 from .statistics import ellipse, hit_fraction, summary
 from .study import CHUNK, Dispersion, DispersionResult, LinearEstimate
 
 __all__ = ["Dispersion", "DispersionResult", "LinearEstimate", "Launch", "PlanarLaunch", "SpatialLaunch",
            "Distribution", "Normal", "Uniform", "Samples",
-           "DispersionError", "VARIABLES", "UNITS", "BLOCK", "CHUNK", "draw", "summary", "ellipse", "hit_fraction",
-           "plot_dispersion"]
+           "DispersionError", "VARIABLES", "UNITS", "BLOCK", "CHUNK", "draw", "summary", "ellipse", "hit_fraction"]

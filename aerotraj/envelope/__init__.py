@@ -12,12 +12,12 @@ chunk).
 The result, an :class:`Envelope`, is a gain-scheduling table: the trim state, control
 and ``A, B, C, D`` at each point (NaN where the point does not trim), written as npz
 and JSON (:meth:`Envelope.save`), with the short-period, phugoid and Dutch-roll natural
-frequency and damping ratio across the envelope. :mod:`aerotraj.envelope.plot` draws
-the envelope with its boundary and the modes across it.
+frequency and damping ratio across the envelope. :func:`aerotraj.plotting.envelope_figure` draws
+the envelope with its boundary, :func:`~aerotraj.plotting.envelope_modes_figure` the modes across it.
 
 Modules, one job each: :mod:`~aerotraj.envelope.boundary` (the boundary and ceiling),
 :mod:`~aerotraj.envelope.table` (the gain table and its files),
-:mod:`~aerotraj.envelope.grid` (the grid sweep), :mod:`~aerotraj.envelope.plot`.
+:mod:`~aerotraj.envelope.grid` (the grid sweep).
 """
 
 from .boundary import Boundary, envelope_boundary

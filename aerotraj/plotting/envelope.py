@@ -1,47 +1,42 @@
 """Figures of a flight envelope: the grid and its boundary; the modes across it.
 
-:func:`plot_envelope` draws altitude against airspeed: each grid point marked by its
+:func:`envelope_figure` draws altitude against airspeed: each grid point marked by its
 status (trimmed, stall, thrust, above the ceiling), the least and greatest trim speeds
-at each altitude joined as the boundary, and the ceiling. :func:`plot_modes` draws the
-natural frequency ω_n and damping ratio ζ of the short-period, phugoid and Dutch-roll
-modes against airspeed, one curve per altitude. Files are written atomically.
+at each altitude joined as the boundary, and the ceiling. :func:`envelope_modes_figure`
+draws the natural frequency ω_n and damping ratio ζ of the short-period, phugoid and Dutch-roll
+modes against airspeed, one curve per altitude.
 """
 
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import numpy as np
 
-from ..plotting import save_figure
-from .table import MODES, Envelope
+from ..envelope.table import MODES
+from ._style import figure_title
 
-__all__ = ["plot_envelope", "plot_modes"]
+__all__ = ["envelope_figure", "envelope_modes_figure"]
 
 _MARKERS = {"trimmed": ("o", "C0"), "stall": ("v", "C3"), "thrust": ("^", "C1"), "ceiling": ("x", "0.5")}
 
 
-def _units(env: Envelope) -> tuple[str, str]:
+def _units(env) -> tuple[str, str]:
     return ("m/s", "m") if env.units == "si" else ("ft/s", "ft")
 
 
-def plot_envelope(env: Envelope, path) -> Path:
+def envelope_figure(env):
     """Altitude against airspeed: grid points by status, the boundary and the ceiling.
 
     Parameters
     ----------
     env : Envelope
         From :func:`~aerotraj.envelope.flight_envelope`.
-    path : str or pathlib.Path
-        The image file to write (PNG by its suffix).
 
     Returns
     -------
-    pathlib.Path
+    Figure
     """
-    import matplotlib
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     speed, length = _units(env)
@@ -67,28 +62,23 @@ def plot_envelope(env: Envelope, path) -> Path:
     ax.set_xlabel(f"airspeed V [{speed}]")
     ax.set_ylabel(f"altitude h [{length}]")
     ax.ticklabel_format(useOffset=False, style="plain")
-    ax.set_title(f"{env.aircraft}: steady level flight envelope")
+    figure_title(fig, f"{env.aircraft}: steady level flight envelope")
     ax.legend(loc="center left", bbox_to_anchor=(1.01, 0.5), fontsize=9)
-    path = save_figure(fig, path, dpi=110)
-    return path
+    return fig
 
 
-def plot_modes(env: Envelope, path) -> Path:
+def envelope_modes_figure(env):
     """ω_n and ζ of the short-period, phugoid and Dutch-roll modes against airspeed.
 
     Parameters
     ----------
     env : Envelope
         From :func:`~aerotraj.envelope.flight_envelope`.
-    path : str or pathlib.Path
-        The image file to write.
 
     Returns
     -------
-    pathlib.Path
+    Figure
     """
-    import matplotlib
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     speed, length = _units(env)
@@ -105,6 +95,5 @@ def plot_modes(env: Envelope, path) -> Path:
         axes[1, k].set_ylabel("ζ")
         axes[1, k].set_xlabel(f"airspeed V [{speed}]")
     axes[0, 0].legend(fontsize=8)
-    fig.suptitle(f"{env.aircraft}: modes across the envelope (steady level flight)")
-    path = save_figure(fig, path, dpi=110)
-    return path
+    figure_title(fig, f"{env.aircraft}: modes across the envelope (steady level flight)")
+    return fig
