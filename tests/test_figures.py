@@ -206,6 +206,8 @@ def test_the_phases_figure_shows_each_phase_and_names_a_phase_without_the_signal
     thrust_lines = [line for line in fig.axes[0].get_lines() if line.get_label() in phases]
     assert [line.get_label() for line in thrust_lines] == ["burn", "arc", "coast"]
     assert [line.get_ydata()[0] for line in thrust_lines] == [3.5, 1.0, 0.0]
+    low, high = fig.axes[0].get_ylim()
+    assert low <= 0.0 and high >= 3.5                 # the limits hold every phase, not the first drawn
     joins = sorted({line.get_xdata()[0] for line in fig.axes[0].get_lines() if line.get_linestyle() == ":"})
     assert joins == [1.0, 2.0]
     with pytest.raises(KeyError, match="phase 'coast'"):

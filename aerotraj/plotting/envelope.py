@@ -36,6 +36,7 @@ def envelope_figure(env):
     Returns
     -------
     Figure
+        One panel, airspeed across, altitude up, the legend outside on the right.
     """
     import matplotlib.pyplot as plt
 
@@ -73,11 +74,13 @@ def envelope_modes_figure(env):
     Parameters
     ----------
     env : Envelope
-        From :func:`~aerotraj.envelope.flight_envelope`.
+        From :func:`~aerotraj.envelope.flight_envelope`; altitudes where nothing trims
+        are left out.
 
     Returns
     -------
     Figure
+        ω_n in the top row and ζ in the bottom row, one column a mode.
     """
     import matplotlib.pyplot as plt
 
