@@ -193,15 +193,15 @@ def test_a_long_title_is_wrapped_to_fit_its_figure(plt):
     assert fig._suptitle.get_text().replace("\n", " ") == text
 
 
-def phase(t0, t1, thrust, control=False):
+def phase(t0, t1, thrust=None):
+    """A phase on [t0, t1] with its height and, unless ``thrust`` is None, a constant thrust signal."""
     t = np.linspace(t0, t1, 11)
-    signals = {"h": 1.0 + t, "T": np.full(t.size, thrust) if control else None}
-    signals = {k: v for k, v in signals.items() if v is not None}
+    signals = {"h": 1.0 + t, **({} if thrust is None else {"T": np.full(t.size, thrust)})}
     return Trajectory("t", t, signals)
 
 
 def test_the_phases_figure_shows_each_phase_and_names_a_phase_without_the_signal(plt):
-    phases = {"burn": phase(0.0, 1.0, 3.5, True), "arc": phase(1.0, 2.0, 1.0, True), "coast": phase(2.0, 3.0, 0.0, True)}
+    phases = {"burn": phase(0.0, 1.0, 3.5), "arc": phase(1.0, 2.0, 1.0), "coast": phase(2.0, 3.0, 0.0)}
     fig = plotting.phases_figure(phases, ["T", "h"], "three phases")
     thrust_lines = [line for line in fig.axes[0].get_lines() if line.get_label() in phases]
     assert [line.get_label() for line in thrust_lines] == ["burn", "arc", "coast"]
@@ -211,7 +211,7 @@ def test_the_phases_figure_shows_each_phase_and_names_a_phase_without_the_signal
     joins = sorted({line.get_xdata()[0] for line in fig.axes[0].get_lines() if line.get_linestyle() == ":"})
     assert joins == [1.0, 2.0]
     with pytest.raises(KeyError, match="phase 'coast'"):
-        plotting.phases_figure({**phases, "coast": phase(2.0, 3.0, 0.0)}, ["T"], "no thrust in the coast")
+        plotting.phases_figure({**phases, "coast": phase(2.0, 3.0)}, ["T"], "no thrust in the coast")
 
 
 def figure_calls():

@@ -102,10 +102,10 @@ def dispersion_figure(result, *, trajectories=(), target_radius: float | None = 
     panels = (["impacts"] if spread else []) + ["heights"] + (["fan"] if trajectories else []) + \
         (["top"] if top else [])
     rows = math.ceil(len(panels) / 2)
-    fig, axes = plt.subplots(rows, 2 if len(panels) > 1 else 1, figsize=(11.0 if len(panels) > 1 else 6.0,
+    fig, grid = plt.subplots(rows, 2 if len(panels) > 1 else 1, figsize=(11.0 if len(panels) > 1 else 6.0,
                                                                           0.6 + 4.2 * rows),
                              layout="constrained", squeeze=False)
-    axes = list(axes.ravel())
+    axes = list(grid.ravel())
     for ax in axes[len(panels):]:
         ax.remove()
     for ax, panel in zip(axes, panels):
