@@ -1,0 +1,217 @@
+"""The force model of an imported JSBSim aircraft.
+
+:class:`JSBSimForces` translates a :class:`~aerotraj.aero.jsbsim.aircraft.JSBSimAircraft`
+once into a CasADi function of the flight inputs (air-relative body velocity and rates,
+their rates for α̇ and β̇, height, attitude, density and speed of sound, weight), the
+controls and the parameters, and evaluates it on each :class:`~aerotraj.aero.base.FlightState`:
+body force ``F`` [lbf] (aerodynamics and thrust) and moment about the CG ``M`` [ft·lbf].
+No flight-control-system dynamics: the surfaces are the controls ``de da dr`` [rad],
+the positions JSBSim calls ``fcs/*-pos-rad``.
+"""
+
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+
+from ... import atmosphere
+from ...model import Guard, Var
+from ..base import FlightState, ForceModel
+from .aerodynamics import wind_to_body
+from .aircraft import JSBSimAircraft
+from .functions import function_expression
+from .properties import CONTROLS, Properties, RHO_SL
+from .tables import TABLE_METHODS
+
+__all__ = ["JSBSimForces", "DENSITY_MODES"]
+
+#: Density modes: parameters ``rho`` and ``a``, or the US 1976 atmosphere at h = −z_f.
+DENSITY_MODES = ("constant", "atmosphere")
+#: Sea-level standard speed of sound [ft/s].
+A_SL = 1116.4499
+_INPUTS = ("u", "v", "w", "p", "q", "r", "udot", "vdot", "wdot", "h", "rp_down", "rho", "a", "W",
+           "phi", "theta", "T")
+
+
+class JSBSimForces(ForceModel):
+    """Aerodynamic and thrust force and moment of a JSBSim aircraft.
+
+    Parameters
+    ----------
+    aircraft : JSBSimAircraft
+        The aircraft read by :func:`~aerotraj.aero.jsbsim.aircraft.load_jsbsim`.
+    density : {"constant", "atmosphere"}
+        ``"constant"``: parameters ``rho`` [slug/ft³] and ``a`` [ft/s] (defaults: sea
+        level); ``"atmosphere"``: the US Standard Atmosphere 1976 at h = −z_f.
+    table_method : {"linear", "cubic", "pchip"}
+        Interpolation of the tables: ``"linear"`` is JSBSim's own (exact); the others are
+        smooth for optimisation.
+
+    Attributes
+    ----------
+    controls : tuple of Var
+        ``de, da, dr`` [rad] and, with engines, ``T`` [lbf] (total thrust).
+    parameters : tuple of Var
+        ``rho, a`` (constant density) and one per flap, gear, speed-brake or other
+        ``fcs/`` property the aerodynamics read, and declared properties.
+    """
+
+    sideslip = "analytic"
+
+    def __init__(self, aircraft: JSBSimAircraft, density: str = "constant", table_method: str = "linear"):
+        if density not in DENSITY_MODES:
+            raise ValueError(f"density must be one of {', '.join(map(repr, DENSITY_MODES))}, got {density!r}")
+        if table_method not in TABLE_METHODS:
+            raise ValueError(f"table_method must be one of {', '.join(map(repr, TABLE_METHODS))}, "
+                             f"got {table_method!r}")
+        self.aircraft, self.density, self.table_method = aircraft, density, table_method
+        self.name = aircraft.name
+        x = {n: ca.SX.sym(n) for n in _INPUTS}
+        m, mass, aero = aircraft.metrics, aircraft.mass, aircraft.aero
+        r_rp = mass.to_body(m.aero_rp)
+        constants = {"metrics/Sw-sqft": m.S, "metrics/bw-ft": m.b, "metrics/cbarw-ft": m.cbar,
+                     "metrics/iw-rad": m.iw, "metrics/iw-deg": np.degrees(m.iw), "metrics/Sh-sqft": m.Sh,
+                     "metrics/lh-ft": m.lh, "metrics/Sv-sqft": m.Sv, "metrics/lv-ft": m.lv}
+        if aero.alpha_limits:
+            constants["aero/alpha-min-rad"], constants["aero/alpha-max-rad"] = aero.alpha_limits
+        build = lambda node, prop: function_expression(node, prop, table_method)   # noqa: E731
+        alpha = ca.atan2(x["w"], x["u"])
+        beta = ca.atan2(x["v"], ca.sqrt(x["u"] ** 2 + x["w"] ** 2))
+        special = self._engine_properties(x)
+        props = Properties(x, constants, aero.functions, aero.declared, build, special)
+        total: dict = {}
+
+        def force_moment():
+            if not total:
+                total["F"], total["M"] = aero.forces(props, build, alpha, beta, r_rp, m.cbar)
+            return total["F"], total["M"]
+
+        def cl_squared():
+            F = force_moment()[0]
+            lift = -(wind_to_body(alpha, beta).T @ F)[2]
+            return (lift / (m.S * props("aero/qbar-psf"))) ** 2
+
+        props.special["aero/cl-squared"] = cl_squared
+        F_aero, M_aero = force_moment()
+        F_T, M_T = self._thrust(x["T"])
+        lift_drag = wind_to_body(alpha, beta).T @ F_aero
+        self._props = props
+        controls = [Var(n, "rad", d) for n, d in (("de", "elevator position (fcs/elevator-pos-rad)"),
+                                                  ("da", "aileron position (fcs/left-aileron-pos-rad; "
+                                                         "right = -da)"),
+                                                  ("dr", "rudder position (fcs/rudder-pos-rad)"))]
+        syms = [props.control(v.name) for v in controls]
+        if aircraft.engines:
+            controls.append(Var("T", "lbf", f"total thrust of the {len(aircraft.engines)} engine(s)"))
+            syms.append(x["T"])
+        self.controls = tuple(controls)
+        own = [Var("rho", "slug/ft^3", "air density", RHO_SL), Var("a", "ft/s", "speed of sound", A_SL)] \
+            if density == "constant" else []
+        self.parameters = tuple(own) + tuple(v for v, _ in props.parameters.values())
+        self._inputs = [x[n] for n in _INPUTS if n != "T"]
+        self._param_syms = [s for _, s in props.parameters.values()]
+        qbar = props("aero/qbar-psf")
+        self._function = ca.Function(
+            f"jsbsim_{aircraft.path.stem}", [ca.vertcat(*self._inputs), ca.vertcat(*syms),
+                                             ca.vertcat(*self._param_syms)],
+            [F_aero + F_T, M_aero + M_T, F_aero, M_aero, ca.vertcat(qbar, props("velocities/mach"),
+                                                                     -lift_drag[2], -lift_drag[0])],
+            ["inputs", "controls", "parameters"], ["F", "M", "F_aero", "M_aero", "extra"])
+        self._control_names = [v.name for v in controls]
+
+    def _engine_properties(self, x) -> dict:
+        """Properties of the engines: each one's thrust and propeller induced velocity."""
+        engines, mass = self.aircraft.engines, self.aircraft.mass
+        out = {}
+        for i, eng in enumerate(engines):
+            share = x["T"] / len(engines)
+            names = [f"propulsion/engine[{i}]"] + (["propulsion/engine"] if i == 0 else [])
+            r_b = mass.to_body(eng.location)
+            omega = ca.vertcat(x["p"], x["q"], x["r"])
+            V_local = ca.vertcat(x["u"], x["v"], x["w"]) + ca.cross(omega, ca.DM(r_b))
+            V_a = ca.dot(ca.DM(eng.direction), V_local)
+            for base in names:
+                out[f"{base}/thrust-lbs"] = (lambda s=share: s)
+                if eng.diameter:
+                    out[f"{base}/prop-induced-velocity_fps"] = (
+                        lambda e=eng, s=share, va=V_a: e.induced_velocity(s, x["rho"], va))
+        return out
+
+    def _thrust(self, T):
+        engines, mass = self.aircraft.engines, self.aircraft.mass
+        F, M = ca.SX.zeros(3), ca.SX.zeros(3)
+        for eng in engines:
+            f = (T / len(engines)) * ca.DM(eng.direction)
+            F += f
+            M += ca.cross(ca.DM(mass.to_body(eng.location)), f)
+        return F, M
+
+    def _evaluate(self, s: FlightState):
+        R = s.R_be
+        r_rp = self.aircraft.mass.to_body(self.aircraft.metrics.aero_rp)
+        if self.density == "constant":
+            rho, a = s.p["rho"], s.p["a"]
+        else:
+            air = atmosphere.standard_atmosphere(s.height, "english", smooth=True)
+            rho, a = air.rho, air.a
+        values = {"u": s.x["u"], "v": s.x["v"], "w": s.x["w"], "p": s.x["p"], "q": s.x["q"], "r": s.x["r"],
+                  "udot": s.xdot["u"], "vdot": s.xdot["v"], "wdot": s.xdot["w"], "h": s.height,
+                  "rp_down": R[2, 0] * r_rp[0] + R[2, 1] * r_rp[1] + R[2, 2] * r_rp[2], "rho": rho, "a": a,
+                  "W": s.W, "phi": ca.atan2(R[2, 1], R[2, 2]), "theta": -ca.asin(R[2, 0])}
+        inputs = ca.vertcat(*[values[n] for n in _INPUTS if n != "T"])
+        controls = ca.vertcat(*[s.u[n] for n in self._control_names])
+        params = ca.vertcat(*[s.p[v.name] for v, _ in self._props.parameters.values()])
+        return self._function(inputs, controls, params), rho
+
+    def __call__(self, state: FlightState):
+        """Body force [lbf] and moment about the CG [ft·lbf].
+
+        Parameters
+        ----------
+        state : FlightState
+            The symbols of the flight.
+        """
+        out, _ = self._evaluate(state)
+        return out[0], out[1]
+
+    def outputs(self, state: FlightState) -> list[tuple[Var, ca.SX]]:
+        """``qbar`` [lbf/ft²], ``mach``, aerodynamic ``lift`` and ``drag`` [lbf] (+ ``rho``).
+
+        Parameters
+        ----------
+        state : FlightState
+            The symbols of the flight.
+        """
+        out, rho = self._evaluate(state)
+        extra = out[4]
+        result = [(Var("qbar", "lbf/ft^2", "dynamic pressure"), extra[0]), (Var("mach", "", "Mach number"), extra[1]),
+                  (Var("lift", "lbf", "aerodynamic lift (wind axes)"), extra[2]),
+                  (Var("drag", "lbf", "aerodynamic drag (wind axes)"), extra[3])]
+        if self.density == "atmosphere":
+            result.append((Var("rho", "slug/ft^3", "air density (US 1976)"), rho))
+        return result
+
+    def guards(self, state: FlightState) -> list[Guard]:
+        """Positive forward airspeed ``u`` (α, the tables and q̄ divide by the speed).
+
+        Parameters
+        ----------
+        state : FlightState
+            The symbols of the flight.
+        """
+        guards = [Guard("positive_airspeed", state.x["u"] ** 2 + state.x["w"] ** 2 - 1e-6,
+                        "the airspeed in the plane of symmetry must be positive: start from a flying state")]
+        if self.density == "atmosphere":
+            guards.append(Guard("atmosphere_range", state.height + 5000 / atmosphere.FT,
+                                "the altitude must stay above -5 km for the standard atmosphere"))
+        return guards
+
+    def aerodynamics(self):
+        """The CasADi function ``(inputs, controls, parameters) -> F, M, F_aero, M_aero, extra``.
+
+        Its inputs are, in order, ``u v w p q r u̇ v̇ ẇ h d ρ a W φ θ`` (d the reference
+        point's down offset from the CG [ft]); controls as :attr:`controls`; parameters
+        the property parameters (without ``rho``, ``a``); ``extra`` holds q̄, Mach, lift
+        and drag. For comparing with JSBSim at given states.
+        """
+        return self._function
