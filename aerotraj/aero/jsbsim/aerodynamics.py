@@ -91,6 +91,34 @@ class Aerodynamics:
         r = ca.vertcat(r_rp[0] - dx, r_rp[1], r_rp[2])
         return F + F_cg, M_rp + ca.cross(r, F)
 
+    def lift(self, prop: Callable[[str, Node], ca.SX], build, alpha) -> ca.SX:
+        """The lift [lbf] of the total aerodynamic force, reading only the axes it needs.
+
+        In wind or stability axes the lift is the LIFT (Z) axis itself; in body axes it is
+        ``−(−sin α F_x + cos α F_z)``. A lift that reads ``aero/cl-squared`` is a cycle.
+
+        Parameters
+        ----------
+        prop : callable
+            Property resolver.
+        build : callable
+            ``build(node, prop) -> SX`` of a function element.
+        alpha : casadi.SX
+            Angle of attack [rad].
+        """
+        def axis_sum(index):
+            total = ca.SX(0.0)
+            for i, node, _ in self.axes:
+                if i == index:
+                    name = node.attrib.get("name")
+                    total += prop(name, node) if name else build(node, prop)
+            return total
+
+        if self.force_frame in ("wind", "stability"):
+            return axis_sum(2)
+        sign = -1.0 if self.force_frame == "axial" else 1.0
+        return -(-ca.sin(alpha) * sign * axis_sum(0) + ca.cos(alpha) * sign * axis_sum(2))
+
     @staticmethod
     def _to_body(frame, v, alpha, beta, moment=False):
         if frame in ("wind", "stability"):

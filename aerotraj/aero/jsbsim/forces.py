@@ -11,6 +11,8 @@ the positions JSBSim calls ``fcs/*-pos-rad``.
 
 from __future__ import annotations
 
+import re
+
 import casadi as ca
 import numpy as np
 
@@ -87,9 +89,7 @@ class JSBSimForces(ForceModel):
             return total["F"], total["M"]
 
         def cl_squared():
-            F = force_moment()[0]
-            lift = -(wind_to_body(alpha, beta).T @ F)[2]
-            return (lift / (m.S * props("aero/qbar-psf"))) ** 2
+            return (aero.lift(props, build, alpha) / (m.S * props("aero/qbar-psf"))) ** 2
 
         props.special["aero/cl-squared"] = cl_squared
         F_aero, M_aero = force_moment()
@@ -112,7 +112,7 @@ class JSBSimForces(ForceModel):
         self._param_syms = [s for _, s in props.parameters.values()]
         qbar = props("aero/qbar-psf")
         self._function = ca.Function(
-            f"jsbsim_{aircraft.path.stem}", [ca.vertcat(*self._inputs), ca.vertcat(*syms),
+            "jsbsim_" + re.sub(r"[^A-Za-z0-9]+", "_", aircraft.path.stem), [ca.vertcat(*self._inputs), ca.vertcat(*syms),
                                              ca.vertcat(*self._param_syms)],
             [F_aero + F_T, M_aero + M_T, F_aero, M_aero, ca.vertcat(qbar, props("velocities/mach"),
                                                                      -lift_drag[2], -lift_drag[0])],
@@ -205,6 +205,11 @@ class JSBSimForces(ForceModel):
             guards.append(Guard("atmosphere_range", state.height + 5000 / atmosphere.FT,
                                 "the altitude must stay above -5 km for the standard atmosphere"))
         return guards
+
+    @property
+    def parameter_properties(self) -> dict[str, str]:
+        """The JSBSim property each property parameter stands for, by parameter name."""
+        return dict(self._props._parameter_props)
 
     def aerodynamics(self):
         """The CasADi function ``(inputs, controls, parameters) -> F, M, F_aero, M_aero, extra``.

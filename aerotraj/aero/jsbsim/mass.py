@@ -195,12 +195,9 @@ def read_mass_balance(node: Node, tanks: list[Node], overrides: Mapping[str, flo
              [-entries["ixy"], entries["iyy"], -entries["iyz"]],
              [entries["ixz"], -entries["iyz"], entries["izz"]]]
     empty = node.find("emptywt")
-    if empty is None:
-        raise node.error("<mass_balance> needs <emptywt>")
-    W_empty = to_unit(empty, "LBS")
-    cg_empty = next((location(loc) for loc in node.findall("location") if loc.attrib.get("name") == "CG"), None)
-    if cg_empty is None:
-        raise node.error("<mass_balance> needs <location name=\"CG\">")
+    W_empty = 0.0 if empty is None else to_unit(empty, "LBS")      # JSBSim's default
+    cg_empty = next((location(loc) for loc in node.findall("location") if loc.attrib.get("name") == "CG"),
+                    np.zeros(3))                                  # JSBSim's default
     points = []                                   # (name, weight, location, own inertia node)
     for pm in node.findall("pointmass"):
         weight = pm.find("weight")

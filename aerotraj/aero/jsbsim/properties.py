@@ -13,9 +13,10 @@ flight inputs, JSBSim's definitions (FGAuxiliary, FGAerodynamics, FGFCS):
   offset from the CG;
 * the surfaces: ``fcs/elevator-pos-rad`` is the control ``de``, ``fcs/left-aileron-pos-rad``
   ``da`` (the right aileron ``−da``), ``fcs/rudder-pos-rad`` ``dr``;
-* every other ``fcs/`` and ``gear/`` property (flaps, speed brake, spoilers, gear) and
-  the discrete state ``aero/stall-hyst-norm`` a parameter named after it
-  (``fcs/flap-pos-deg`` → ``flap_pos_deg``);
+* every other ``fcs/`` and ``gear/`` property (flaps, speed brake, spoilers, gear), the
+  discrete state ``aero/stall-hyst-norm``, the outputs of the aircraft's ``<system>``
+  logic (``systems/...``) and thrust-reverser angles a parameter named after it
+  (``fcs/flap-pos-deg`` → ``flap_pos_deg``), held fixed;
 * the file's named functions, in dependency order, and its declared
   ``<property value="...">`` as parameters.
 
@@ -59,7 +60,8 @@ def parameter_name(prop: str) -> str:
     prop : str
         Property name (``"fcs/flap-pos-deg"``).
     """
-    return re.sub(r"\W", "_", prop.rsplit("/", 1)[-1])
+    indices = "".join(f"_{i}" for i in re.findall(r"\[(\d+)\]", prop))
+    return re.sub(r"\W", "_", prop.rsplit("/", 1)[-1]) + indices
 
 
 class Properties:
@@ -92,6 +94,7 @@ class Properties:
         self.special = dict(special or {})
         self.controls: dict[str, ca.SX] = {}
         self.parameters: dict[str, tuple[Var, ca.SX]] = {}
+        self._parameter_props: dict[str, str] = {}
         self._cache: dict[str, ca.SX] = {}
         self._busy: list[str] = []
         self._flight = self._flight_properties()
@@ -121,9 +124,11 @@ class Properties:
             For the parameter's description (default: the property name).
         """
         name = parameter_name(prop)
-        known = self.parameters.get(name)
-        if known is not None:
-            return known[1]
+        if name in self.parameters and self._parameter_props[name] != prop:
+            name = re.sub(r"\W", "_", prop)                  # two properties end alike
+        if name in self.parameters:
+            return self.parameters[name][1]
+        self._parameter_props[name] = prop
         unit = "rad" if prop.endswith("-rad") else "deg" if prop.endswith("-deg") else ""
         var = Var(name, unit, description or f"JSBSim property {prop}", default)
         self.parameters[name] = (var, ca.SX.sym(name))
@@ -177,6 +182,10 @@ class Properties:
             return self.parameter(prop, self.declared[prop][0])
         if prop.startswith(("fcs/", "gear/")) or prop == "aero/stall-hyst-norm":
             return self.parameter(prop, _DEFAULTS.get(prop, 0.0))
+        if prop.startswith("systems/"):
+            return self.parameter(prop, 0.0, f"output of the aircraft's <system> logic {prop}, held fixed")
+        if re.fullmatch(r"propulsion/engine(\[\d+\])?/reverser-angle-rad", prop):
+            return self.parameter(prop, 0.0, f"thrust-reverser angle {prop} (0: stowed)")
         what = f"property {prop!r} is not one the importer can bind (not a flight quantity, " \
                f"surface, flap/gear parameter, or a function defined in the aerodynamics)"
         if node is None:

@@ -11,6 +11,8 @@ give smooth tables for optimisation.
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 
 from .xml import Node
@@ -72,8 +74,10 @@ def read_table(node: Node, name: str, method: str):
 
     Returns
     -------
-    (Table, list of Node)
-        The table and its ``<independentVar>`` elements in the order row, column, table.
+    (callable, list of Node)
+        The table (a :class:`~aerotraj.tables.Table`, or for a 3-D table whose blocks
+        have different grids the blend of its blocks' tables) and its
+        ``<independentVar>`` elements in the order row, column, table.
 
     Raises
     ------
@@ -83,6 +87,7 @@ def read_table(node: Node, name: str, method: str):
     """
     from ...tables import Table
 
+    name = re.sub(r"[^A-Za-z0-9]+", "_", name).strip("_") or "table"
     order = {"row": 0, "column": 1, "table": 2}
     ivars = node.findall("independentVar")
     slots: dict[int, Node] = {}
@@ -121,15 +126,34 @@ def read_table(node: Node, name: str, method: str):
             blocks.append((float(d.attrib["breakPoint"]), *_grid_2d(d), d))
         breaks = np.array([b[0] for b in blocks])
         _increasing(node, breaks, "table (breakPoint)")
+        for b in blocks:
+            _increasing(b[4], b[1], "row")
+            _increasing(b[4], b[2], "column")
         keys, columns = blocks[0][1], blocks[0][2]
-        for b in blocks[1:]:
-            if b[1].shape != keys.shape or b[2].shape != columns.shape or \
-                    np.any(b[1] != keys) or np.any(b[2] != columns):
-                raise b[4].error("the breakPoint blocks of this 3-D table use different row or "
-                                 "column breakpoints; the importer needs one grid for all blocks")
-        _increasing(blocks[0][4], keys, "row")
-        _increasing(blocks[0][4], columns, "column")
-        grid = (keys, columns, breaks)
-        values = np.stack([b[3] for b in blocks], axis=-1)
+        if all(b[1].shape == keys.shape and b[2].shape == columns.shape and np.all(b[1] == keys)
+               and np.all(b[2] == columns) for b in blocks):
+            grid = (keys, columns, breaks)
+            values = np.stack([b[3] for b in blocks], axis=-1)
+        else:
+            return _blended(name, blocks, breaks, method), [slots[i] for i in range(dims)]
     table = Table(name, grid, values, method=method, extrapolate="clamp")
     return table, [slots[i] for i in range(dims)]
+
+
+def _blended(name, blocks, breaks, method):
+    """A 3-D table whose breakpoint blocks have different grids.
+
+    ``f(x, y, z) = Σ_k φ_k(z) f_k(x, y)`` with ``φ_k`` the table over the breakpoints of
+    the k-th unit vector (for ``"linear"``, JSBSim's hat functions: the same linear
+    interpolation between the two neighbouring blocks, clamped outside).
+    """
+    from ...tables import Table
+
+    layers = [Table(f"{name}_{k}", (b[1], b[2]), b[3], method=method, extrapolate="clamp")
+              for k, b in enumerate(blocks)]
+    weights = [Table(f"{name}_w{k}", (breaks,), np.eye(len(breaks))[k], method=method, extrapolate="clamp")
+               for k in range(len(breaks))]
+
+    def evaluate(x, y, z):
+        return sum((w(z) * t(x, y) for w, t in zip(weights, layers)), 0.0)
+    return evaluate
