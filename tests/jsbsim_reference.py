@@ -27,10 +27,11 @@ What was found about JSBSim 1.3.3, and how the state is set
   ``fcs/flap-pos-deg`` ... are plain values that stay as set. With the integration
   suspended (``suspend_integration()``), ``run()`` then re-evaluates every model at the
   same state and time (dt = 0).
-* **α̇.** ``aero/alphadot-rad_sec`` is computed by ``FGAuxiliary`` from the previous
-  frame's ``u̇`` and ``ẇ``; each dt = 0 pass uses the last one. :func:`aerodynamics`
-  repeats the pass until α̇ and β̇ stop changing (a fixed point: the α̇ that the forces
-  themselves produce) and reports the α̇ and β̇ it used.
+* **α̇ and cl².** ``aero/alphadot-rad_sec`` is computed by ``FGAuxiliary`` from the
+  previous frame's ``u̇`` and ``ẇ``, and ``aero/cl-squared`` from the previous frame's
+  lift; each dt = 0 pass uses the last one. :func:`aerodynamics` repeats the pass until
+  α̇, β̇ and every force and moment stop changing (a fixed point: the α̇ and the lift
+  that the forces themselves produce) and reports the α̇ and β̇ it used.
 * **Trim.** ``simulation/do_simple_trim = 1`` is JSBSim's full trim (``FGTrim`` tFull:
   ẇ with α, u̇ with throttle, q̇ with pitch trim, v̇ with φ, ṗ with aileron, ṙ with
   rudder, heading minus track with β) at the initial condition's speed, altitude and γ.
@@ -293,10 +294,11 @@ def aerodynamics(aircraft: str, *, u: float, v: float, w: float, p: float = 0.0,
         previous = None
         for iteration in range(1, 101):
             fdm.run()
-            rates = (fdm["aero/alphadot-rad_sec"], fdm["aero/betadot-rad_sec"])
-            if previous is not None and max(abs(a - b) for a, b in zip(rates, previous)) <= 1e-13:
+            now = np.concatenate([[fdm["aero/alphadot-rad_sec"], fdm["aero/betadot-rad_sec"]],
+                                  _read(fdm, _FORCES), _read(fdm, _MOMENTS)])
+            if previous is not None and np.all(np.abs(now - previous) <= 1e-13 * (1 + np.abs(now))):
                 break
-            previous = rates
+            previous = now
         else:
             raise JSBSimError(f"alphadot did not settle in 100 passes at {aircraft} u={u} v={v} w={w}")
         return {"force": _read(fdm, _FORCES), "moment": _read(fdm, _MOMENTS), "air": _air_data(fdm),
