@@ -3,11 +3,15 @@
 ``aerotraj trim AIRCRAFT [--speed V] [--altitude H] [--gamma DEG | --bank DEG |
 --turn-rate DEG/S | --load-factor N | --beta DEG] [--atmosphere] [--json] [--out DIR] [--quiet]``
 
-AIRCRAFT is a data file (format: ``shared/data/aircraft/README.md``) or a built-in name
-(``navion``). Speeds and altitudes are in the file's units (ft/s and ft for an English
-file, m/s and m for SI), angles in degrees. Without a condition the airplane is trimmed
-in level flight at the file's reference speed and altitude with its constant density;
-``--atmosphere`` takes the density from the US Standard Atmosphere 1976 at the altitude.
+AIRCRAFT is a data file (format: ``shared/data/aircraft/README.md``), a built-in name
+(``navion``) or an aircraft from JSBSim (``jsbsim:c172p``, a JSBSim ``.xml`` file or its
+folder: :mod:`aerotraj.apps._aircraft`). Speeds and altitudes are in the file's units
+(ft/s and ft for an English file, m/s and m for SI; a JSBSim aircraft is English), angles
+in degrees. Without a condition the airplane is trimmed in level flight at the file's
+reference speed and altitude with its constant density; ``--atmosphere`` takes the
+density from the US Standard Atmosphere 1976 at the altitude. A JSBSim aircraft has no
+reference flight (``--speed`` is required, ``--altitude`` defaults to 0) and always flies
+in the atmosphere (its aerodynamics read the Mach number).
 
 ``--speeds VMIN VMAX`` trims a level (or climbing, with ``--gamma``) sweep over a speed
 range instead, each point warm-started from its neighbour, and prints the table of α,
@@ -27,11 +31,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ..aero.aircraft_data import load_aircraft
-from ..models.aircraft import aircraft_model
 from ..plotting import save_figure, trim_sweep_figure
 from ..trim import Climb, Level, Sideslip, TrimPoint, Turn, trim, trim_sweep
 from ..trim.messages import FAILED_ADVICE
+from ._aircraft import AIRCRAFT_HELP, load_aircraft_argument
 from ._common import (UsageError, add_output_arguments, count, finite_float, format_table, make_main,
                       open_output, positive_float, progress_bar, publish, reports_errors)
 
@@ -63,17 +66,16 @@ def add_aircraft_arguments(parser: argparse.ArgumentParser, *, aircraft_default:
         Makes AIRCRAFT optional with this default (the problem script).
     """
     if aircraft_default is None:
-        parser.add_argument("aircraft", metavar="AIRCRAFT",
-                            help="aircraft data file (JSON) or built-in name, e.g. navion")
+        parser.add_argument("aircraft", metavar="AIRCRAFT", help=AIRCRAFT_HELP)
     else:
         parser.add_argument("aircraft", metavar="AIRCRAFT", nargs="?", default=aircraft_default,
-                            help=f"aircraft data file (JSON) or built-in name (default {aircraft_default})")
+                            help=f"{AIRCRAFT_HELP} (default {aircraft_default})")
     parser.add_argument("--speed", type=positive_float, metavar="V",
                         help="airspeed in the file's units: ft/s (English) or m/s (SI); default: "
-                             "the file's reference speed")
+                             "the file's reference speed (required for a JSBSim aircraft)")
     parser.add_argument("--altitude", type=finite_float, metavar="H",
                         help="geometric altitude in ft (English) or m (SI); default: the file's "
-                             "reference altitude")
+                             "reference altitude (0 for a JSBSim aircraft)")
     parser.add_argument("--atmosphere", action="store_true",
                         help="density from the US Standard Atmosphere 1976 at the altitude "
                              "(default: the file's constant reference density)")
@@ -91,23 +93,14 @@ def add_aircraft_arguments(parser: argparse.ArgumentParser, *, aircraft_default:
 
 
 def aircraft_from_args(args: argparse.Namespace):
-    """``(data, model)``: the data file and its 12-state model with the chosen density.
+    """``(data, model)``: the aircraft (data file or JSBSim import) and its 12-state model.
 
     Parameters
     ----------
     args : argparse.Namespace
         The parsed options.
     """
-    try:
-        data = load_aircraft(args.aircraft)
-    except FileNotFoundError as err:
-        raise UsageError(f"AIRCRAFT {args.aircraft!r}: {err}") from None
-    except UnicodeDecodeError as err:
-        raise UsageError(f"AIRCRAFT {args.aircraft!r}: not UTF-8 text (byte {err.start}: {err.reason}); give "
-                         f"a JSON aircraft data file") from None
-    except IsADirectoryError:
-        raise UsageError(f"AIRCRAFT {args.aircraft!r} is a directory; give a JSON aircraft data file") from None
-    return data, aircraft_model(data, density="atmosphere" if args.atmosphere else "constant")
+    return load_aircraft_argument(args.aircraft, density="atmosphere" if args.atmosphere else "constant")
 
 
 def condition_from_args(args: argparse.Namespace, data, *, speed: float | None = None):
@@ -117,17 +110,21 @@ def condition_from_args(args: argparse.Namespace, data, *, speed: float | None =
     ----------
     args : argparse.Namespace
         The parsed options.
-    data : AircraftData
-        The aircraft (its reference speed and altitude are the defaults).
+    data : AircraftData or ImportedAircraft
+        The aircraft (its reference speed and altitude are the defaults; without them
+        ``--speed`` is required and the altitude is 0).
     speed : float, optional
         Airspeed instead of ``--speed`` (one point of a sweep).
     """
     V = speed if speed is not None else (args.speed if args.speed is not None else data.V)
+    if V is None:
+        raise UsageError(f"--speed: {data.name} has no reference speed (an aircraft imported from JSBSim); "
+                         f"give --speed V in ft/s")
     light = SPEED_OF_LIGHT / (0.3048 if data.units == "english" else 1.0)
     if V >= light:
         raise UsageError(f"--speed {V:g}: faster than light ({light:.4g} {'ft/s' if data.units == 'english' else 'm/s'}"
                          f"); the rigid-body equations (7.2.20) are Newtonian: give a smaller speed")
-    h = args.altitude if args.altitude is not None else data.h
+    h = args.altitude if args.altitude is not None else (data.h if data.h is not None else 0.0)
     turn = {k: getattr(args, k) for k in ("bank", "turn_rate", "load_factor") if getattr(args, k) is not None}
     chosen = [f"--{k.replace('_', '-')}" for k in turn] + [f"--{k}" for k in ("gamma", "beta")
                                                             if getattr(args, k) is not None]
