@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..aero.aircraft_data import AircraftData, load_aircraft
+from ..aero.jsbsim import JSBSimAircraft, JSBSimForces, is_jsbsim_source, load_jsbsim
 from ..aero.stability import DENSITY_MODES, StabilityDerivatives
 from ..model import Model
 from .euler import euler_model
@@ -43,6 +44,8 @@ class AircraftModel(Model):
         How attitude is carried.
     density : {"constant", "atmosphere"}
         Density parameter ``rho`` or US 1976 at h = −z_f.
+    jsbsim : JSBSimAircraft or None
+        The JSBSim aircraft the model was imported from (``data`` is then None).
 
     Other parameters are those of :class:`~aerotraj.model.Model`.
     """
@@ -50,6 +53,7 @@ class AircraftModel(Model):
     data: AircraftData | None = None
     attitude: str = "euler"
     density: str = "constant"
+    jsbsim: JSBSimAircraft | None = None
 
     def limit_bounds(self) -> tuple:
         """The data file's limits as path bounds ``(expression, lower, upper, name)``.
@@ -80,14 +84,17 @@ class AircraftModel(Model):
 
 
 def aircraft_model(data: AircraftData | str | Path, attitude: str = "euler",
-                   density: str = "constant", name: str | None = None) -> AircraftModel:
-    """The rigid-body model of an aircraft data file.
+                   density: str = "constant", name: str | None = None, *,
+                   masses: dict | None = None, table_method: str = "linear") -> AircraftModel:
+    """The rigid-body model of an aircraft data file or of a JSBSim aircraft.
 
     Parameters
     ----------
     data : AircraftData, str or pathlib.Path
         Checked data (:func:`~aerotraj.aero.aircraft_data.load_aircraft`), a built-in
-        name (``"navion"``) or the path of a data file.
+        name (``"navion"``), the path of a data file, or a JSBSim aircraft:
+        ``"jsbsim:NAME"`` (shipped with the jsbsim package), the path of its XML file or
+        its folder (:mod:`aerotraj.aero.jsbsim`).
     attitude : {"euler", "quaternion"}
         ``"euler"``: states ``u v w p q r x_f y_f z_f phi theta psi`` (7.3.19);
         ``"quaternion"``: ``u v w p q r x_f y_f z_f e0 ex ey ez``.
@@ -97,6 +104,11 @@ def aircraft_model(data: AircraftData | str | Path, attitude: str = "euler",
         ``h = −z_f`` (the file's ``reference.h`` is not used by the model).
     name : str, optional
         Model name (default: the airplane's name and the attitude).
+    masses : dict, optional
+        JSBSim aircraft only: weights [lbf] of point masses and tanks by name, replacing
+        the file's (the fuel in the tanks is at its declared contents otherwise).
+    table_method : {"linear", "cubic", "pchip"}
+        JSBSim aircraft only: interpolation of the tables; ``"linear"`` is JSBSim's.
 
     Returns
     -------
@@ -105,7 +117,11 @@ def aircraft_model(data: AircraftData | str | Path, attitude: str = "euler",
         Izz, Ixz (defaults from the file), wind V_wx V_wy V_wz (0) and, with constant
         density, ``rho``; outputs V, alpha, beta, h, gamma (+ phi, theta, psi for the
         quaternion), CL, CD, Cm, CY, Cl, Cn, qbar, T_x, n (+ rho with the atmosphere).
-        Units are the file's (``english`` or ``si``).
+        Units are the file's (``english`` or ``si``). A JSBSim aircraft has instead the
+        controls and parameters of :class:`~aerotraj.aero.jsbsim.forces.JSBSimForces`
+        (``de da dr`` [rad], ``T`` [lbf] with engines; ``rho`` and ``a`` with constant
+        density; flaps, gear, ... by property name), the weight and inertia of its mass
+        balance (products of inertia included), English units.
 
     Examples
     --------
@@ -113,17 +129,35 @@ def aircraft_model(data: AircraftData | str | Path, attitude: str = "euler",
     >>> model.control_names                              # doctest: +SKIP
     ('de', 'da', 'dr', 'T')
     """
-    if not isinstance(data, AircraftData):
-        data = load_aircraft(data)
     if attitude not in ATTITUDES:
         raise ValueError(f"attitude must be one of {', '.join(map(repr, ATTITUDES))}, "
                          f"got attitude={attitude!r}")
     if density not in DENSITY_MODES:
         raise ValueError(f"density must be one of {', '.join(map(repr, DENSITY_MODES))}, "
                          f"got density={density!r}")
+    if is_jsbsim_source(data):
+        return _jsbsim_model(load_jsbsim(data, masses), attitude, density, name, table_method)
+    if masses is not None or table_method != "linear":
+        raise ValueError("masses= and table_method= apply to JSBSim aircraft only ('jsbsim:NAME' or an "
+                         "XML file); leave them out for an aircraft data file")
+    if not isinstance(data, AircraftData):
+        data = load_aircraft(data)
     mass = ConstantMass(W=data.W, Ixx=data.Ixx, Iyy=data.Iyy, Izz=data.Izz, Ixz=data.Ixz, g=data.g)
     model = ATTITUDES[attitude](StabilityDerivatives(data, density), mass,
                                 name=name or f"{data.name} ({attitude}, {density} density)",
                                 units=data.units)
     return AircraftModel(**{k: getattr(model, k) for k in Model.__dataclass_fields__},
                          data=data, attitude=attitude, density=density)
+
+
+def _jsbsim_model(aircraft: JSBSimAircraft, attitude: str, density: str, name: str | None,
+                  table_method: str) -> AircraftModel:
+    """The rigid-body model of an imported JSBSim aircraft (see :func:`aircraft_model`)."""
+    inertia = aircraft.mass.inertia
+    products = abs(inertia["Ixy"]) > 0.0 or abs(inertia["Iyz"]) > 0.0
+    mass = ConstantMass(W=aircraft.mass.W, **{k: float(v) for k, v in inertia.items()}, products=products)
+    forces = JSBSimForces(aircraft, density=density, table_method=table_method)
+    model = ATTITUDES[attitude](forces, mass, name=name or f"{aircraft.name} (JSBSim, {attitude}, {density} density)",
+                                units="english")
+    return AircraftModel(**{k: getattr(model, k) for k in Model.__dataclass_fields__},
+                         attitude=attitude, density=density, jsbsim=aircraft)
