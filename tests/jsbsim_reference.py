@@ -169,7 +169,11 @@ def _set_state(fdm, *, h: float, V: float | None = None, uvw=None, pqr=(0.0, 0.0
     if gamma is not None:
         fdm["ic/gamma-rad"] = gamma
     fdm["ic/p-rad_sec"], fdm["ic/q-rad_sec"], fdm["ic/r-rad_sec"] = pqr
-    if not fdm.run_ic():
+    try:
+        ok = fdm.run_ic()
+    except jsbsim.BaseError as err:
+        raise JSBSimError(f"JSBSim's run_ic failed: {err}") from None
+    if not ok:
         raise JSBSimError("JSBSim's run_ic failed")
 
 
@@ -333,6 +337,10 @@ class Trim:
         The air data at the trim (as :func:`aerodynamics` reports).
     controls : dict
         The cockpit commands the trim set (``fcs/pitch-trim-cmd-norm`` ...).
+    held : dict
+        Every ``fcs/``, ``gear/`` and ``systems/`` property and ``aero/stall-hyst-norm``
+        at the trim (an imported model holds these as parameters: flaps, the leading-edge
+        flap an FCS schedules, ...).
     """
 
     aircraft: str
@@ -358,6 +366,7 @@ class Trim:
     W: float
     air: dict
     controls: dict = field(default_factory=dict)
+    held: dict = field(default_factory=dict)
 
     @property
     def total_thrust(self) -> float:
@@ -376,6 +385,19 @@ def _engines(fdm) -> int:
     return count
 
 
+def _held(fdm) -> dict[str, float]:
+    """The values of every ``fcs/``, ``gear/``, ``systems/`` property and the stall hysteresis."""
+    names = [line.split(" (")[0] for prefix in ("fcs/", "gear/", "systems/", "aero/stall-hyst-norm")
+             for line in fdm.query_property_catalog(prefix).splitlines() if line.startswith(prefix)]
+    values = {}
+    for name in names:
+        try:
+            values[name] = float(fdm[name])
+        except (KeyError, TypeError, ValueError):      # a write-only or non-numeric node
+            continue
+    return values
+
+
 def _trim_record(fdm, aircraft: str, V: float, h: float) -> Trim:
     n = _engines(fdm)
     return Trim(aircraft=aircraft, V=V, h=h, alpha=fdm["aero/alpha-rad"], beta=fdm["aero/beta-rad"],
@@ -388,7 +410,7 @@ def _trim_record(fdm, aircraft: str, V: float, h: float) -> Trim:
                 prop_force=_read(fdm, _PROP_FORCES), prop_moment=_read(fdm, _PROP_MOMENTS),
                 aero_force=_read(fdm, _FORCES), aero_moment=_read(fdm, _MOMENTS),
                 residual=_read(fdm, _ACCELERATIONS), m=fdm["inertia/mass-slugs"], W=fdm["inertia/weight-lbs"],
-                air=_air_data(fdm), controls={name: float(fdm[name]) for name in _COMMANDS})
+                air=_air_data(fdm), controls={name: float(fdm[name]) for name in _COMMANDS}, held=_held(fdm))
 
 
 def _trimmed(aircraft: str, V: float, h: float, gamma: float, properties, log):
