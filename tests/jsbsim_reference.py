@@ -504,8 +504,36 @@ def glide_trim(aircraft: str, V: float, h: float, *, guess=(0.05, -0.05, 0.0),
         return _trim_record(fdm, aircraft, V, h)
 
 
+def _induced_velocity(V: float, thrust: float, rho: float, area: float) -> float:
+    """Momentum theory (JSBSim's FGPropeller): v_i = ½(−V + √(V² + 2T/(ρA))) [ft/s]."""
+    return 0.5 * (-V + math.sqrt(V * V + 2.0 * thrust / (rho * area)))
+
+
+def _propeller_wash(fdm, engines: int) -> list[tuple[str, float, float]]:
+    """(induced-velocity property, thrust, disc area) of each propeller, the area from the trim.
+
+    At the trim JSBSim's propeller has ``v_i`` from its own thrust; the disc area that
+    momentum theory needs is ``A = T/(2ρ v_i (V + v_i))`` there.
+    """
+    out = []
+    for i in range(engines):
+        name = f"propulsion/engine[{i}]/prop-induced-velocity_fps"
+        if not fdm.get_property_manager().hasNode(name) or fdm[name] <= 0.0:
+            continue
+        vi, thrust = fdm[name], fdm[f"propulsion/engine[{i}]/thrust-lbs"]
+        V, rho = fdm["velocities/u-aero-fps"], fdm["atmosphere/rho-slugs_ft3"]
+        out.append((name, thrust, thrust / (2.0 * rho * vi * (V + vi))))
+    return out
+
+
+#: JSBSim's integrator code for Adams-Bashforth 4 (FGPropagate::eAdamsBashforth4).
+ADAMS_BASHFORTH_4 = 5
+_INTEGRATORS = ("simulation/integrator/rate/rotational", "simulation/integrator/rate/translational",
+                "simulation/integrator/position/rotational", "simulation/integrator/position/translational")
+
+
 def doublet(aircraft: str, V: float, h: float, *, amplitude: float = math.radians(1.0), start: float = 1.0,
-            width: float = 0.5, duration: float = 10.0, hold_thrust: bool = True,
+            width: float = 0.5, duration: float = 10.0, hold_thrust: bool = True, dt: float = 1e-3,
             properties: dict[str, float] | None = None) -> dict[str, np.ndarray]:
     """JSBSim's response to an elevator doublet from its own trim, the surfaces held.
 
@@ -522,11 +550,18 @@ def doublet(aircraft: str, V: float, h: float, *, amplitude: float = math.radian
     amplitude : float
         Doublet amplitude [rad] (positive first: JSBSim's positive elevator, trailing edge down).
     start, width, duration : float
-        Doublet start, half-width and run length [s].
+        Doublet start, half-width and run length [s], rounded to whole steps (the edges
+        fall on steps: the net area of the doublet, to which the speed responds, is
+        exactly zero).
     hold_thrust : bool
         True: the propulsion model is stopped after the trim, so its force and moment stay
-        at their trim values (an aerotraj model with a constant ``T`` sees the same);
-        False: the engines keep running.
+        at their trim values (an aerotraj model with a constant ``T`` sees the same), and a
+        propeller's induced velocity (``prop-induced-velocity_fps``, which the c172p's
+        tail reads) follows the airspeed by JSBSim's momentum theory at that thrust (the
+        stopped propulsion would hold it); False: the engines keep running.
+    dt : float
+        JSBSim's time step [s]; every integrator is set to Adams-Bashforth 4 (JSBSim's
+        default 1/120 s with Euler for the rates is 1 % off in the short period).
     properties : dict, optional
         As for :func:`trim`.
 
@@ -534,8 +569,8 @@ def doublet(aircraft: str, V: float, h: float, *, amplitude: float = math.radian
     -------
     dict
         Arrays ``t`` [s], ``alpha`` [rad], ``q`` [rad/s], ``V`` [ft/s], ``theta`` [rad],
-        ``h`` [ft], ``elevator`` [rad] and ``thrust`` [lbf] at every JSBSim step
-        (``dt`` = JSBSim's default, 1/120 s), and ``trim``: the :class:`Trim` it started from.
+        ``h`` [ft], ``elevator`` [rad] and ``thrust`` [lbf] at every JSBSim step, and
+        ``trim``: the :class:`Trim` it started from.
     """
     with _quiet() as log:
         fdm = _trimmed(aircraft, V, h, 0.0, properties, log)
@@ -543,20 +578,25 @@ def doublet(aircraft: str, V: float, h: float, *, amplitude: float = math.radian
         fdm["simulation/models/FGFCS/enabled"] = 0
         if hold_thrust:
             fdm["simulation/models/FGPropulsion/enabled"] = 0
+        fdm.set_dt(dt)
+        for name in _INTEGRATORS:
+            fdm[name] = ADAMS_BASHFORTH_4
         n = _engines(fdm)
-        t0 = fdm.get_sim_time()
+        wash = _propeller_wash(fdm, n) if hold_thrust else []
+        steps = round(duration / dt)
+        edges = [round(start / dt), round((start + width) / dt), round((start + 2 * width) / dt)]
         rows = []
-        while True:
-            t = fdm.get_sim_time() - t0
-            offset = (amplitude if start <= t < start + width
-                      else -amplitude if start + width <= t < start + 2 * width else 0.0)
+        for k in range(steps + 1):               # step k holds the elevator over [k dt, (k + 1) dt)
+            offset = amplitude if edges[0] <= k < edges[1] else -amplitude if edges[1] <= k < edges[2] else 0.0
             fdm["fcs/elevator-pos-rad"] = start_point.elevator + offset
-            rows.append((t, fdm["aero/alpha-rad"], fdm["velocities/q-rad_sec"], fdm["velocities/vt-fps"],
+            rows.append((k * dt, fdm["aero/alpha-rad"], fdm["velocities/q-rad_sec"], fdm["velocities/vt-fps"],
                          fdm["attitude/theta-rad"], fdm["position/h-sl-ft"], fdm["fcs/elevator-pos-rad"],
                          sum(fdm[f"propulsion/engine[{i}]/thrust-lbs"] for i in range(n))))
-            if t >= duration - 1e-9:
-                break
-            fdm.run()
+            if k < steps:
+                for name, thrust, area in wash:    # the wash follows the speed at the held thrust
+                    fdm[name] = _induced_velocity(fdm["velocities/u-aero-fps"], thrust,
+                                                  fdm["atmosphere/rho-slugs_ft3"], area)
+                fdm.run()
         table = np.array(rows)
         keys = ("t", "alpha", "q", "V", "theta", "h", "elevator", "thrust")
         return {**{key: table[:, i] for i, key in enumerate(keys)}, "trim": start_point}
