@@ -321,7 +321,8 @@ def trim_sweep_figure(sweep, data, model):
     sweep : TrimSweep
         Trim points of level flight or a climb (:func:`aerotraj.trim_sweep`).
     data : AircraftData
-        The airplane (name, reference speed and density).
+        The airplane (name, reference speed and density; ``data.V`` None, as for an
+        aircraft imported from JSBSim, draws no reference-speed line).
     model : Model
         The trimmed model (for the units).
 
@@ -359,10 +360,12 @@ def trim_sweep_figure(sweep, data, model):
     for a in axes:
         a.grid(True, alpha=0.3)
         a.set_xlim(min(V_all), max(V_all))
-        a.axvline(data.V, color="0.5", linewidth=0.8, linestyle=":")
+        if data.V is not None:                      # an imported JSBSim aircraft has no V_ref
+            a.axvline(data.V, color="0.5", linewidth=0.8, linestyle=":")
         plain_ticks(a)
-    axes[2].annotate(r"$V_{ref}$", (data.V, 0.0), xycoords=("data", "axes fraction"),
-                     xytext=(3, 4), textcoords="offset points", color="0.4")
+    if data.V is not None:
+        axes[2].annotate(r"$V_{ref}$", (data.V, 0.0), xycoords=("data", "axes fraction"),
+                         xytext=(3, 4), textcoords="offset points", color="0.4")
     for edge, pt in edges.items():
         below = [v for v in V_all if v < edge]
         lo, hi = (min(V_all), edge) if below else (edge, max(V_all))

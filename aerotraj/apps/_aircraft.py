@@ -12,8 +12,9 @@
 about the airplane (``name``, ``units``, the reference speed ``V`` and altitude ``h``,
 None when the source has none, as a JSBSim aircraft), ``model`` the 12-state Euler model.
 Every way the argument can be wrong is a :class:`~aerotraj.apps._common.UsageError`
-naming it (exit status 2): a missing file, a file that is not an aircraft, ``jsbsim:``
-without the jsbsim package (the message gives the install command).
+naming it, or the importer's :class:`~aerotraj.aero.jsbsim.JSBSimError` (a ``ValueError``:
+exit status 2): a missing file, a file that is not an aircraft, ``jsbsim:`` without the
+jsbsim package (the message gives the install command).
 """
 
 from __future__ import annotations
@@ -22,16 +23,15 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..aero.aircraft_data import load_aircraft
+from ..aero.jsbsim import is_jsbsim_source
 from ..models.aircraft import aircraft_model
 from ._common import UsageError
 
-__all__ = ["load_aircraft_argument", "is_jsbsim_source", "ImportedAircraft", "AIRCRAFT_HELP"]
+__all__ = ["AIRCRAFT_HELP", "ImportedAircraft", "load_aircraft_argument"]
 
 #: The help text of the AIRCRAFT argument.
 AIRCRAFT_HELP = ("aircraft: a built-in name (navion), a JSON data file, or from JSBSim: jsbsim:NAME (e.g. "
                  "jsbsim:c172p), a JSBSim aircraft .xml file or its folder")
-#: What to run when the jsbsim package is missing.
-INSTALL = "pip install 'aerotraj[jsbsim]'"
 
 
 @dataclass(frozen=True)
@@ -53,17 +53,6 @@ class ImportedAircraft:
     units: str = "english"
     V: float | None = None
     h: float | None = None
-
-
-def is_jsbsim_source(text: str) -> bool:
-    """True if AIRCRAFT names a JSBSim aircraft: ``jsbsim:NAME``, an ``.xml`` file or a folder.
-
-    Parameters
-    ----------
-    text : str
-        The AIRCRAFT argument.
-    """
-    return text.startswith("jsbsim:") or Path(text).suffix.lower() == ".xml" or Path(text).is_dir()
 
 
 def load_aircraft_argument(text: str, *, density: str = "constant"):
@@ -101,15 +90,9 @@ def _imported(text: str):
                          f"folder, or jsbsim:NAME")
     try:
         model = aircraft_model(text, density="atmosphere")
-    except ModuleNotFoundError as err:
-        if (err.name or "").split(".")[0] != "jsbsim":
-            raise
-        raise UsageError(f"AIRCRAFT {text!r}: the jsbsim package is not installed; {INSTALL}") from None
     except FileNotFoundError as err:
         raise UsageError(f"AIRCRAFT {text!r}: {err}") from None
     except UnicodeDecodeError as err:
         raise UsageError(f"AIRCRAFT {text!r}: not UTF-8 text (byte {err.start}: {err.reason}); give a JSBSim "
                          f"aircraft XML file") from None
-    data = getattr(model, "data", None)
-    name = getattr(data, "name", None) or text.removeprefix("jsbsim:")
-    return ImportedAircraft(name=str(name)), model
+    return ImportedAircraft(name=model.jsbsim.name), model

@@ -27,10 +27,11 @@ import math
 import numpy as np
 
 from ..aero.aircraft_data import load_aircraft
+from ..aero.jsbsim import is_jsbsim_source
 from ..envelope import flight_envelope
 from ..envelope.plot import plot_envelope, plot_modes
 from ..parallel import DistributedUnavailable
-from ._common import add_cluster_arguments, add_output_arguments, check_cluster, finite_float, format_table, \
+from ._common import UsageError, add_cluster_arguments, add_output_arguments, check_cluster, finite_float, format_table, \
     open_output, positive_float, progress_bar, publish, reports_errors
 
 __all__ = ["add_arguments", "run"]
@@ -67,6 +68,11 @@ def run(args: argparse.Namespace) -> int:
     """
     check_cluster(args)
     out = open_output(args.out)
+    if is_jsbsim_source(args.aircraft):
+        raise UsageError(f"AIRCRAFT {args.aircraft!r}: the envelope needs the limits and thrust data of an "
+                         f"aircraft data file (JSON); a JSBSim aircraft's stall and engine thrust are not "
+                         f"imported as limits yet: trim it at each speed with aerotraj trim "
+                         f"{args.aircraft} --speeds VMIN VMAX")
     data = load_aircraft(args.aircraft)
     top = 6000.0 if data.units == "si" else 20000.0
     altitudes = args.altitudes if args.altitudes is not None else np.linspace(0.0, top, 9)

@@ -73,9 +73,9 @@ def add_arguments(parser: argparse.ArgumentParser, *, aircraft_default: str | No
         Makes AIRCRAFT optional with this default (the problem script).
     """
     add_aircraft_arguments(parser, aircraft_default=aircraft_default)
-    parser.add_argument("--outputs", type=_names, default=DEFAULT_OUTPUTS, metavar="NAMES",
+    parser.add_argument("--outputs", type=_names, default=None, metavar="NAMES",
                         help=f"comma-separated outputs for C and D: states, controls or model outputs "
-                             f"(default {','.join(DEFAULT_OUTPUTS)})")
+                             f"(default {','.join(DEFAULT_OUTPUTS)}, those the model has)")
     add_out_argument(parser, "", option="--export",
                      help="write the linear model into DIR in the --format list (created if missing; "
                           "checked before the work starts)")
@@ -106,7 +106,9 @@ def run(args: argparse.Namespace) -> int:
         if exported is not None:
             exported.discard()
         return publish(args, record, None, out, success=False, message=message, prog=PROG)
-    lin = linearize(model, point, outputs=args.outputs)
+    known = (*model.state_names, *model.control_names, *model.output_names)
+    outputs = args.outputs or tuple(n for n in DEFAULT_OUTPUTS if n in known)
+    lin = linearize(model, point, outputs=outputs)
     modes = lin.modes()
     result = {"aircraft": data.name, "units": data.units, "success": True, "trim": point.to_dict(),
               **export.to_dict(lin, modes=False), "modes": [m.to_dict() for m in modes]}

@@ -49,6 +49,11 @@ CONSOLE_ADVICE = ("try a condition nearer the file's reference flight (--speed, 
 SPEED_OF_LIGHT = 299_792_458.0
 #: Cap of ``--points`` in a sweep (10 000 points take ~15 s and ~40 MB of JSON).
 MAX_SWEEP_POINTS = 10_000
+#: Report rows of the outputs a model may have (label, output, format): a data file's model
+#: has the coefficients and the load factor, a JSBSim import its lift, drag and Mach number.
+OPTIONAL_ROWS = (("load factor n", "n", "{:.5f}"), ("lift coefficient CL", "CL", "{:.5f}"),
+                 ("drag coefficient CD", "CD", "{:.5f}"), ("lift L", "lift", "{:.2f}"),
+                 ("drag D", "drag", "{:.2f}"), ("Mach number", "mach", "{:.4f}"), ("density rho", "rho", "{:.6g}"))
 
 
 # ------------------------------------------------------------------------------------------
@@ -229,12 +234,9 @@ def _rows(point: TrimPoint, data) -> list[tuple[str, str, str]]:
             ("elevator de", deg(point["de"]), "deg", "{:.4f}"),
             ("aileron da", deg(point["da"]), "deg", "{:.4f}"),
             ("rudder dr", deg(point["dr"]), "deg", "{:.4f}"),
-            ("thrust T", point["T"], force, "{:.2f}"),
-            ("load factor n", point["n"], "", "{:.5f}"),
-            ("lift coefficient CL", point["CL"], "", "{:.5f}"),
-            ("drag coefficient CD", point["CD"], "", "{:.5f}")]
-    if "rho" in point.outputs:
-        spec.append(("density rho", point["rho"], point.model.var("rho").unit, "{:.6g}"))
+            ("thrust T", point["T"], force, "{:.2f}")]
+    spec += [(label, point[name], point.model.var(name).unit, fmt) for label, name, fmt in OPTIONAL_ROWS
+             if name in point.outputs]
     return [(label, _number(fmt, value), unit) for label, value, unit, fmt in spec]
 
 
@@ -280,18 +282,19 @@ def _run_sweep(args, data, model, out) -> int:
 
 def _sweep_report(sweep, data, model) -> str:
     speed, force = model.var("u").unit, model.var("T").unit
+    lift = "CL" if "CL" in model.output_names else "lift"
     rows = []
     for pt in sweep:
         V = pt.condition.V
         if pt.success:
             rows.append((f"{V:.1f}", _number("{:.3f}", math.degrees(pt["alpha"])),
                          _number("{:.3f}", math.degrees(pt["theta"])), _number("{:.3f}", math.degrees(pt["de"])),
-                         f"{pt['T']:.1f}", f"{pt['CL']:.4f}", ""))
+                         f"{pt['T']:.1f}", f"{pt[lift]:.4f}" if lift == "CL" else f"{pt[lift]:.1f}", ""))
         else:
             rows.append((f"{V:.1f}", "-", "-", "-", "-", "-", f"no trim ({', '.join(pt.limiting) or pt.status})"))
     first = sweep[0].condition
     what = "level flight" if isinstance(first, Level) else f"climb at gamma = {math.degrees(first.gamma):g}°"
-    table = format_table((f"V [{speed}]", "alpha [deg]", "theta [deg]", "de [deg]", f"T [{force}]", "CL", "note"), rows)
+    table = format_table((f"V [{speed}]", "alpha [deg]", "theta [deg]", "de [deg]", f"T [{force}]", "CL" if lift == "CL" else f"lift [{force}]", "note"), rows)
     lines = [f"{data.name}: trim sweep, {what}, h = {first.h:g} {model.var('x_f').unit}", table]
     failed = [pt for pt in sweep if not pt.success]
     for reason in dict.fromkeys(pt.message.split(" within the limits: ", 1)[-1] for pt in failed):
