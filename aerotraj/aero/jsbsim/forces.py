@@ -31,7 +31,7 @@ __all__ = ["JSBSimForces", "DENSITY_MODES"]
 DENSITY_MODES = ("constant", "atmosphere")
 #: Sea-level standard speed of sound [ft/s].
 A_SL = 1116.4499
-_INPUTS = ("u", "v", "w", "p", "q", "r", "udot", "vdot", "wdot", "h", "rp_down", "rho", "a", "W",
+_INPUTS = ("u", "v", "w", "p", "q", "r", "udot", "vdot", "wdot", "h", "h_agl", "rp_down", "rho", "a", "W",
            "phi", "theta", "T")
 
 
@@ -155,7 +155,7 @@ class JSBSimForces(ForceModel):
             air = atmosphere.standard_atmosphere(s.height, "english", smooth=True)
             rho, a = air.rho, air.a
         values = {"u": s.x["u"], "v": s.x["v"], "w": s.x["w"], "p": s.x["p"], "q": s.x["q"], "r": s.x["r"],
-                  "udot": s.xdot["u"], "vdot": s.xdot["v"], "wdot": s.xdot["w"], "h": s.height,
+                  "udot": s.xdot["u"], "vdot": s.xdot["v"], "wdot": s.xdot["w"], "h": s.height, "h_agl": s.height,
                   "rp_down": R[2, 0] * r_rp[0] + R[2, 1] * r_rp[1] + R[2, 2] * r_rp[2], "rho": rho, "a": a,
                   "W": s.W, "phi": ca.atan2(R[2, 1], R[2, 2]), "theta": -ca.asin(R[2, 0])}
         inputs = ca.vertcat(*[values[n] for n in _INPUTS if n != "T"])
@@ -214,8 +214,9 @@ class JSBSimForces(ForceModel):
     def aerodynamics(self):
         """The CasADi function ``(inputs, controls, parameters) -> F, M, F_aero, M_aero, extra``.
 
-        Its inputs are, in order, ``u v w p q r u̇ v̇ ẇ h d ρ a W φ θ`` (d the reference
-        point's down offset from the CG [ft]); controls as :attr:`controls`; parameters
+        Its inputs are, in order, ``u v w p q r u̇ v̇ ẇ h h_agl d ρ a W φ θ`` (h above sea
+        level and h_agl above the ground, both −z_f in the model; d the reference point's
+        down offset from the CG [ft]); controls as :attr:`controls`; parameters
         the property parameters (without ``rho``, ``a``); ``extra`` holds q̄, Mach, lift
         and drag. For comparing with JSBSim at given states.
         """

@@ -10,7 +10,8 @@ flight inputs, JSBSim's definitions (FGAuxiliary, FGAerodynamics, FGFCS):
 * ``α̇ = (u ẇ − w u̇)/(u² + w²)``, ``β̇ = (v̇ (u² + w²) − v (u u̇ + w ẇ))/(V² √(u² + w²))``;
 * ``bi2vel = b/(2V)``, ``ci2vel = c̄/(2V)``, ``h_b-cg-ft = h/b``,
   ``h_b-mac-ft = (h − d)/b`` with d the down component of the reference point's
-  offset from the CG;
+  offset from the CG, h the height above the ground (in the model, as the altitude
+  ``position/h-sl-ft``, −z_f: flat ground at sea level);
 * the surfaces: ``fcs/elevator-pos-rad`` is the control ``de``, ``fcs/left-aileron-pos-rad``
   ``da`` (the right aileron ``−da``), ``fcs/rudder-pos-rad`` ``dr``;
 * every other ``fcs/`` and ``gear/`` property (flaps, speed brake, spoilers, gear), the
@@ -70,7 +71,8 @@ class Properties:
     Parameters
     ----------
     inputs : dict of str to casadi.SX
-        The flight inputs: ``u v w p q r udot vdot wdot h rp_down rho a W phi theta``.
+        The flight inputs: ``u v w p q r udot vdot wdot h h_agl rp_down rho a W phi theta``
+        (``h`` above sea level, ``h_agl`` above the ground).
     constants : dict of str to float
         Properties with a fixed value (``metrics/Sw-sqft``, ...).
     functions : dict of str to Node
@@ -215,8 +217,8 @@ class Properties:
             "aero/bi2vel": lambda: c["metrics/bw-ft"] / (2 * V),
             "aero/ci2vel": lambda: c["metrics/cbarw-ft"] / (2 * V),
             "aero/alpha-wing-rad": lambda: alpha + c["metrics/iw-rad"],
-            "aero/h_b-cg-ft": lambda: x["h"] / c["metrics/bw-ft"],
-            "aero/h_b-mac-ft": lambda: (x["h"] - x["rp_down"]) / c["metrics/bw-ft"],
+            "aero/h_b-cg-ft": lambda: x["h_agl"] / c["metrics/bw-ft"],
+            "aero/h_b-mac-ft": lambda: (x["h_agl"] - x["rp_down"]) / c["metrics/bw-ft"],
             "aero/Re": lambda: V * c["metrics/cbarw-ft"] * x["rho"] / mu,
             "velocities/vt-fps": lambda: V, "velocities/mach": lambda: V / x["a"],
             "velocities/ve-fps": lambda: V * ca.sqrt(x["rho"] / RHO_SL),
@@ -224,7 +226,7 @@ class Properties:
             "atmosphere/rho-slugs_ft3": lambda: x["rho"], "atmosphere/a-fps": lambda: x["a"],
             "atmosphere/T-R": lambda: T,
             "inertia/weight-lbs": lambda: x["W"], "inertia/mass-slugs": lambda: x["W"] / 32.174049,
-            "position/h-sl-ft": lambda: x["h"], "position/h-agl-ft": lambda: x["h"],
+            "position/h-sl-ft": lambda: x["h"], "position/h-agl-ft": lambda: x["h_agl"],
             "attitude/phi-rad": lambda: x["phi"], "attitude/roll-rad": lambda: x["phi"],
             "attitude/theta-rad": lambda: x["theta"], "attitude/pitch-rad": lambda: x["theta"],
         }

@@ -1,0 +1,193 @@
+"""The JSBSim importer: every shipped aircraft walked, and forces checked against JSBSim.
+
+JSBSim itself (``tests/jsbsim_reference.py``, FCS stopped, surfaces held) is the
+reference: at random states the imported force model must give JSBSim's aerodynamic
+forces and moments about the CG to 1e-6 relative, and the mass balance JSBSim's weight,
+CG and inertia tensor.
+"""
+
+import math
+
+import casadi as ca
+import numpy as np
+import pytest
+
+jsbsim = pytest.importorskip("jsbsim")
+import jsbsim_reference as ref
+
+from aerotraj.aero.jsbsim import JSBSimError, JSBSimForces, jsbsim_root, load_jsbsim, shipped_aircraft
+from aerotraj.models.aircraft import aircraft_model
+
+#: The shipped aircraft the importer cannot translate, and what its message names.
+UNSUPPORTED = {
+    "Boeing314": "velocities/vc-kts",
+    "Camel": "moments/l-prop-lbsft",
+    "J3Cub": "thrust-coefficient",
+    "Submarine_Scout": "<limitation>",
+    "ZLT-NT": "<limitation>",
+    "ah1s": "aero/theta-downwash-delayed-rad",
+    "blank": "not a JSBSim aircraft",
+    "pc7": "thrust-coefficient",
+    "pogo-jsbsim": "moments/l-prop-lbsft",
+    "weather-balloon": "buoyant_forces/gas-cell/volume-ft3",
+}
+
+
+def _inputs(force: JSBSimForces, air: dict, phi: float, theta: float, W: float, h_sl: float):
+    """The force model's flight inputs at JSBSim's air data (α̇, β̇ through u̇ = 0, v̇, ẇ)."""
+    u = air["V"] * math.cos(air["alpha"]) * math.cos(air["beta"])
+    v = air["V"] * math.sin(air["beta"])
+    w = air["V"] * math.sin(air["alpha"]) * math.cos(air["beta"])
+    uw2 = u * u + w * w
+    wdot = air["alphadot"] * uw2 / u
+    vdot = (air["betadot"] * air["V"] ** 2 * math.sqrt(uw2) + v * w * wdot) / uw2
+    r_rp = force.aircraft.mass.to_body(force.aircraft.metrics.aero_rp)
+    down = np.array([-math.sin(theta), math.sin(phi) * math.cos(theta), math.cos(phi) * math.cos(theta)])
+    return [u, v, w, air["p_aero"], air["q_aero"], air["r_aero"], 0.0, vdot, wdot, h_sl, air["h_agl"],
+            float(down @ r_rp), air["rho"], air["a"], W, phi, theta]
+
+
+def _random_parameter(prop: str, rng) -> float:
+    if prop == "aero/stall-hyst-norm":
+        return float(rng.integers(0, 2))
+    if prop.endswith("-deg"):
+        return float(rng.uniform(0.0, 30.0))
+    if prop.endswith("-norm"):
+        return float(rng.uniform(0.0, 1.0))
+    return 0.0
+
+
+def compare_with_jsbsim(name: str, V: tuple, seed: int, states: int = 3) -> float:
+    """Worst relative difference of force and moment over random states (per vector norm)."""
+    force = JSBSimForces(load_jsbsim(f"jsbsim:{name}"))
+    rng = np.random.default_rng(seed)
+    worst = 0.0
+    for _ in range(states):
+        speed, alpha, beta = rng.uniform(*V), rng.uniform(-0.1, 0.3), rng.uniform(-0.15, 0.15)
+        phi, theta = rng.uniform(-0.5, 0.5), rng.uniform(-0.2, 0.2)
+        de, da, dr = rng.uniform(-0.3, 0.3, 3)
+        props = {prop: _random_parameter(prop, rng) for prop in force.parameter_properties.values()}
+        surfaces = {"fcs/elevator-pos-rad": de, "fcs/left-aileron-pos-rad": da,
+                    "fcs/right-aileron-pos-rad": -da, "fcs/rudder-pos-rad": dr}
+        got = ref.aerodynamics(name, u=speed * math.cos(alpha) * math.cos(beta), v=speed * math.sin(beta),
+                               w=speed * math.sin(alpha) * math.cos(beta), p=rng.uniform(-0.3, 0.3),
+                               q=rng.uniform(-0.3, 0.3), r=rng.uniform(-0.3, 0.3), h=rng.uniform(2000, 20000),
+                               phi=phi, theta=theta, surfaces=surfaces, properties=props,
+                               read=tuple(props) + ("position/h-sl-ft",))
+        controls = [de, da, dr] + ([0.0] if "T" in [c.name for c in force.controls] else [])
+        # the values JSBSim used: the stall hysteresis is JSBSim's own discrete state at this α
+        params = [got["read"][p] for p in force.parameter_properties.values()]
+        W, h_sl = force.aircraft.mass.W, got["read"]["position/h-sl-ft"]
+        out = force.aerodynamics()(_inputs(force, got["air"], phi, theta, W, h_sl), controls, params)
+        for mine, theirs in ((out[2], got["force"]), (out[3], got["moment"])):
+            mine = np.array(mine).ravel()
+            assert np.all(np.isfinite(mine)), name
+            scale = np.linalg.norm(theirs) or 1.0            # a sphere has no moment: absolute
+            worst = max(worst, float(np.max(np.abs(mine - theirs))) / scale)
+    return worst
+
+
+@pytest.mark.parametrize("name, speeds", [
+    ("c172p", (80.0, 220.0)),          # the light single
+    ("737", (250.0, 750.0)),           # the airliner
+    ("c310", (150.0, 350.0)),          # a twin
+    ("f16", (300.0, 1200.0)),          # a jet fighter (Mach tables)
+    ("SGS", (60.0, 150.0)),            # a glider
+    ("X15", (500.0, 3000.0)),          # a rocket plane, supersonic
+    ("wrightFlyer1903", (30.0, 60.0)),  # 3-D tables whose blocks have different grids
+])
+def test_aerodynamic_forces_and_moments_are_jsbsims(name, speeds):
+    assert compare_with_jsbsim(name, speeds, seed=16, states=4) <= 1e-6
+
+
+#: Imported aircraft JSBSim itself cannot run with its FCS stopped (its systems read
+#: properties that then do not exist, or α̇ does not settle): not compared.
+JSBSIM_CANNOT_HOLD = {"L17", "Pterosaur", "dr1", "f104", "fokker100", "fokker50", "paraglider"}
+
+
+def test_every_other_imported_aircraft_has_jsbsims_forces():
+    names = [n for n in shipped_aircraft() if n not in UNSUPPORTED and n not in JSBSIM_CANNOT_HOLD]
+    assert len(names) >= 40
+    for name in names:
+        light = load_jsbsim(f"jsbsim:{name}").mass.W < 8000.0
+        assert compare_with_jsbsim(name, (80.0, 250.0) if light else (250.0, 800.0), seed=7, states=1) <= 1e-6, name
+
+
+@pytest.mark.filterwarnings("ignore::PendingDeprecationWarning")     # jsbsim returns np.matrix
+def test_mass_balance_is_jsbsims():
+    for name in ("c172p", "737", "f16"):
+        mass = load_jsbsim(f"jsbsim:{name}").mass
+        theirs = ref.mass_properties(name)
+        assert mass.W == pytest.approx(theirs["W"], rel=1e-12)
+        assert mass.cg == pytest.approx([theirs["cg_x"], theirs["cg_y"], theirs["cg_z"]], rel=1e-12, abs=1e-12)
+        fdm = jsbsim.FGFDMExec(jsbsim.get_default_root_dir())
+        fdm.set_debug_level(0)
+        fdm.load_model(name)
+        fdm.run_ic()
+        J = np.asarray(fdm.get_mass_balance().get_J())
+        assert mass.J == pytest.approx(J, rel=1e-12, abs=1e-9)
+        # Phillips's products (7.2.20): the tensor's off-diagonals are -Ixy, -Ixz, -Iyz
+        assert mass.inertia["Ixz"] == pytest.approx(-J[0, 2], rel=1e-12, abs=1e-12)
+
+
+def test_overriding_a_point_mass_moves_weight_and_cg():
+    full = load_jsbsim("jsbsim:c172p").mass
+    names = list(full.masses)
+    lighter = load_jsbsim("jsbsim:c172p", masses={names[0]: 0.0}).mass
+    assert lighter.W == pytest.approx(full.W - full.masses[names[0]])
+    assert not np.allclose(lighter.cg, full.cg)
+    with pytest.raises(JSBSimError, match="no point mass or tank named 'nobody'"):
+        load_jsbsim("jsbsim:c172p", masses={"nobody": 1.0})
+
+
+def _nominal(force: JSBSimForces):
+    W = force.aircraft.mass.W
+    inputs = [150.0, 2.0, 8.0, 0.01, 0.02, -0.01, 0.0, 0.0, 0.0, 5000.0, 5000.0, 0.0, 0.0020482, 1097.1, W, 0.0, 0.05]
+    controls = [0.01] * len(force.controls)
+    params = [v.default for v in force.parameters if v.name not in ("rho", "a")]
+    return force.aerodynamics()(inputs, controls, params)
+
+
+def test_every_shipped_aircraft_imports_or_says_what_it_cannot_translate():
+    imported, refused = [], {}
+    for name in shipped_aircraft():
+        try:
+            force = JSBSimForces(load_jsbsim(f"jsbsim:{name}"))
+        except JSBSimError as exc:
+            refused[name] = str(exc)
+            continue
+        F, M = (np.array(v).ravel() for v in _nominal(force)[:2])
+        assert np.all(np.isfinite(F)) and np.all(np.isfinite(M)), name
+        imported.append(name)
+    assert sorted(refused) == sorted(UNSUPPORTED)
+    for name, message in refused.items():
+        assert UNSUPPORTED[name] in message
+        assert f"{name}.xml:" in message or ".xml:" in message        # the file and the line
+        assert "\n" not in message
+    assert len(imported) >= 50
+
+
+def test_the_imported_model_is_the_rigid_body_on_those_forces():
+    model = aircraft_model("jsbsim:c172p")
+    quat = aircraft_model("jsbsim:c172p", attitude="quaternion")
+    assert model.control_names == ("de", "da", "dr", "T")
+    assert {"rho", "a", "flap_pos_deg", "Ixy", "Iyz"} <= set(model.parameter_names)
+    x = np.array([150.0, 2.0, 8.0, 0.01, 0.02, -0.01, 0.0, 0.0, -5000.0, 0.1, 0.05, 0.3])
+    u = np.array([-0.02, 0.01, 0.0, 300.0])
+    xdot = np.array(model.f(x, u, [v.default for v in model.parameters])).ravel()
+    half = 0.5 * x[9:]
+    cr, cp, cy = np.cos(half)
+    sr, sp, sy = np.sin(half)
+    e = [cr * cp * cy + sr * sp * sy, sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy,
+         cr * cp * sy - sr * sp * cy]
+    xq = np.concatenate([x[:9], e])
+    xqdot = np.array(quat.f(xq, u, [v.default for v in quat.parameters])).ravel()
+    assert xqdot[:9] == pytest.approx(xdot[:9], rel=1e-10, abs=1e-10)
+
+
+def test_path_folder_and_name_are_the_same_aircraft():
+    xml = jsbsim_root() / "aircraft" / "c172p" / "c172p.xml"
+    for source in (xml, xml.parent, str(xml)):
+        ac = load_jsbsim(source)
+        assert ac.mass.W == load_jsbsim("jsbsim:c172p").mass.W
+        assert ac.path == xml
