@@ -95,6 +95,7 @@ class JSBSimForces(ForceModel):
         F_aero, M_aero = force_moment()
         F_T, M_T = self._thrust(x["T"])
         lift_drag = wind_to_body(alpha, beta).T @ F_aero
+        normal = -(wind_to_body(alpha, beta).T @ (F_aero + F_T))[2]      # total force normal to the path
         self._props = props
         controls = [Var(n, "rad", d) for n, d in (("de", "elevator position (fcs/elevator-pos-rad)"),
                                                   ("da", "aileron position (fcs/left-aileron-pos-rad; "
@@ -115,7 +116,8 @@ class JSBSimForces(ForceModel):
             "jsbsim_" + re.sub(r"[^A-Za-z0-9]+", "_", aircraft.path.stem), [ca.vertcat(*self._inputs), ca.vertcat(*syms),
                                              ca.vertcat(*self._param_syms)],
             [F_aero + F_T, M_aero + M_T, F_aero, M_aero, ca.vertcat(qbar, props("velocities/mach"),
-                                                                     -lift_drag[2], -lift_drag[0])],
+                                                                     -lift_drag[2], -lift_drag[0],
+                                                                     normal / x["W"])],
             ["inputs", "controls", "parameters"], ["F", "M", "F_aero", "M_aero", "extra"])
         self._control_names = [v.name for v in controls]
 
@@ -175,7 +177,10 @@ class JSBSimForces(ForceModel):
         return out[0], out[1]
 
     def outputs(self, state: FlightState) -> list[tuple[Var, ca.SX]]:
-        """``qbar`` [lbf/ft²], ``mach``, aerodynamic ``lift`` and ``drag`` [lbf] (+ ``rho``).
+        """``qbar`` [lbf/ft²], ``mach``, ``lift``, ``drag`` [lbf], ``n``, ``CL``, ``CD`` (+ ``rho``).
+
+        The load factor is the total force (aerodynamics and thrust) normal to the flight
+        path in the plane of symmetry over the weight, ``−(T_bw F)_z / W``.
 
         Parameters
         ----------
@@ -186,7 +191,10 @@ class JSBSimForces(ForceModel):
         extra = out[4]
         result = [(Var("qbar", "lbf/ft^2", "dynamic pressure"), extra[0]), (Var("mach", "", "Mach number"), extra[1]),
                   (Var("lift", "lbf", "aerodynamic lift (wind axes)"), extra[2]),
-                  (Var("drag", "lbf", "aerodynamic drag (wind axes)"), extra[3])]
+                  (Var("drag", "lbf", "aerodynamic drag (wind axes)"), extra[3]),
+                  (Var("n", "", "load factor (force normal to the path / weight)"), extra[4]),
+                  (Var("CL", "", "lift coefficient, lift/(q̄ S)"), extra[2] / (extra[0] * self.aircraft.metrics.S)),
+                  (Var("CD", "", "drag coefficient, drag/(q̄ S)"), extra[3] / (extra[0] * self.aircraft.metrics.S))]
         if self.density == "atmosphere":
             result.append((Var("rho", "slug/ft^3", "air density (US 1976)"), rho))
         return result
@@ -217,7 +225,7 @@ class JSBSimForces(ForceModel):
         Its inputs are, in order, ``u v w p q r u̇ v̇ ẇ h h_agl d ρ a W φ θ`` (h above sea
         level and h_agl above the ground, both −z_f in the model; d the reference point's
         down offset from the CG [ft]); controls as :attr:`controls`; parameters
-        the property parameters (without ``rho``, ``a``); ``extra`` holds q̄, Mach, lift
-        and drag. For comparing with JSBSim at given states.
+        the property parameters (without ``rho``, ``a``); ``extra`` holds q̄, Mach, lift,
+        drag and the load factor. For comparing with JSBSim at given states.
         """
         return self._function
