@@ -191,3 +191,159 @@ def test_path_folder_and_name_are_the_same_aircraft():
         ac = load_jsbsim(source)
         assert ac.mass.W == load_jsbsim("jsbsim:c172p").mass.W
         assert ac.path == xml
+
+
+# --- a small aircraft written here: closed forms and bad input ---------------------------
+
+_MINI = """<?xml version="1.0"?>
+<fdm_config name="mini" version="2.0">
+  <metrics>
+    <wingarea unit="FT2"> 100 </wingarea>
+    <wingspan unit="FT"> 20 </wingspan>
+    <chord unit="FT"> 5 </chord>
+    <location name="AERORP" unit="IN"> <x> 110 </x> <y> 0 </y> <z> 10 </z> </location>
+  </metrics>
+  <mass_balance>
+    <ixx unit="SLUG*FT2"> 1000 </ixx> <iyy unit="SLUG*FT2"> 2000 </iyy> <izz unit="SLUG*FT2"> 2800 </izz>
+    <ixz unit="SLUG*FT2"> 50 </ixz>
+    <emptywt unit="LBS"> 2000 </emptywt>
+    <location name="CG" unit="IN"> <x> 100 </x> <y> 0 </y> <z> 0 </z> </location>
+    <pointmass name="PILOT">
+      <weight unit="LBS"> 200 </weight>
+      <location unit="IN"> <x> 80 </x> <y> -12 </y> <z> 24 </z> </location>
+    </pointmass>
+  </mass_balance>
+  <aerodynamics>
+{aero}
+  </aerodynamics>
+</fdm_config>
+"""
+
+_LIFT = """    <axis name="LIFT">
+      <function name="aero/force/lift">
+        <product> <property>aero/qbar-psf</property> <property>metrics/Sw-sqft</property>
+          <table> <independentVar lookup="row">aero/alpha-rad</independentVar>
+            <tableData>
+              -0.2  -1.0
+               0.0   0.2
+               0.2   1.4
+               0.3   1.3
+            </tableData>
+          </table>
+        </product>
+      </function>
+    </axis>"""
+
+
+def _write(tmp_path, aero=_LIFT, text=None):
+    path = tmp_path / "mini" / "mini.xml"
+    path.parent.mkdir(exist_ok=True)
+    path.write_text(text if text is not None else _MINI.replace("{aero}", aero))
+    return path
+
+
+def _state(force, u, w, rho=0.002):
+    return force.aerodynamics()([u, 0.0, w, 0, 0, 0, 0, 0, 0, 1000.0, 1000.0, 0.0, rho, 1100.0, 2200.0, 0, 0],
+                                [0.0, 0.0, 0.0], [])
+
+
+def test_lift_table_moves_to_the_cg_as_r_cross_f(tmp_path):
+    ac = load_jsbsim(_write(tmp_path))
+    force = JSBSimForces(ac)
+    u, w, rho = 200.0, 10.0, 0.002
+    alpha = math.atan2(w, u)
+    q = 0.5 * rho * (u * u + w * w)
+    L = q * 100 * (0.2 + 1.2 / 0.2 * alpha)                          # the table, linear between 0 and 0.2
+    F = np.array(_state(force, u, w, rho)[2]).ravel()
+    assert F == pytest.approx([L * math.sin(alpha), 0.0, -L * math.cos(alpha)], rel=1e-12, abs=1e-9)
+    # CG of empty + pilot (structural, in), the reference point from it in body axes (ft)
+    cg = (2000 * np.array([100, 0, 0]) + 200 * np.array([80, -12, 24])) / 2200
+    r = np.array([cg[0] - 110, 0 - cg[1], cg[2] - 10]) / 12
+    M = np.array(_state(force, u, w, rho)[3]).ravel()
+    assert M == pytest.approx(np.cross(r, F), rel=1e-12, abs=1e-9)
+    # JSBSim clamps outside the table: α beyond 0.3 gives the end value
+    F_high = np.array(_state(force, u, 0.5 * u)[2]).ravel()
+    q_high = 0.5 * 0.002 * (u * u + 0.25 * u * u)
+    assert np.hypot(F_high[0], F_high[2]) == pytest.approx(q_high * 100 * 1.3, rel=1e-12)
+
+
+def test_smooth_tables_differ_between_breakpoints_and_agree_on_them(tmp_path):
+    # the issue's "difference measured": 4 breakpoints, cubic against JSBSim's linear
+    path = _write(tmp_path)
+    linear = JSBSimForces(load_jsbsim(path))
+    cubic = JSBSimForces(load_jsbsim(path), table_method="cubic")
+    u = 200.0
+    on = [np.array(f_(u, 0.0)[2]).ravel() for f_ in (lambda *a: _state(linear, *a), lambda *a: _state(cubic, *a))]
+    assert on[0] == pytest.approx(on[1], rel=1e-12)                   # α = 0 is a breakpoint
+    w = u * math.tan(0.1)
+    off = [np.array(_state(m, u, w)[2]).ravel() for m in (linear, cubic)]
+    assert abs(off[0][2] - off[1][2]) > 1e-3 * abs(off[0][2])
+
+
+def test_point_mass_inertia_is_the_parallel_axis_sum(tmp_path):
+    mass = load_jsbsim(_write(tmp_path)).mass
+    assert mass.W == 2200.0
+    cg = (2000 * np.array([100.0, 0, 0]) + 200 * np.array([80.0, -12, 24])) / 2200
+    assert mass.cg == pytest.approx(cg, rel=1e-14)
+    def point(weight, r_struct):
+        r = np.array([cg[0] - r_struct[0], r_struct[1] - cg[1], cg[2] - r_struct[2]]) / 12
+        m = weight / 32.174049
+        return m * (r @ r * np.eye(3) - np.outer(r, r))
+    J0 = np.array([[1000, 0, 50], [0, 2000, 0], [50, 0, 2800]])
+    J = J0 + point(2000, [100, 0, 0]) + point(200, [80, -12, 24])
+    assert mass.J == pytest.approx(J, rel=1e-13)
+    assert mass.inertia["Ixz"] == pytest.approx(-J[0, 2])
+
+
+@pytest.mark.parametrize("aero, words", [
+    (_LIFT.replace("<product>", "<frobnicate>").replace("</product>", "</frobnicate>"),
+     ["mini.xml:", "<frobnicate>", "not supported"]),
+    (_LIFT.replace("aero/qbar-psf", "aero/qbar-nonsense"), ["mini.xml:", "aero/qbar-nonsense", "not one the importer"]),
+    (_LIFT.replace("0.2   1.4", "0.2   1.4  9.9"), ["mini.xml:", "two numbers per line"]),
+    (_LIFT.replace("-0.2  -1.0\n", "").replace("0.0   0.2\n", "").replace("0.2   1.4\n", ""),
+     ["mini.xml:", "breakpoint"]),
+    (_LIFT.replace('name="LIFT"', 'name="UPWARD"'), ["mini.xml:", "unknown axis 'UPWARD'"]),
+    (_LIFT.replace("1.3", "1.3\n 0.1 2.0"), ["mini.xml:", "must increase strictly"]),
+])
+def test_untranslatable_xml_is_one_line_naming_element_file_and_line(tmp_path, aero, words):
+    with pytest.raises(JSBSimError) as info:
+        JSBSimForces(load_jsbsim(_write(tmp_path, aero)))
+    message = str(info.value)
+    assert "\n" not in message
+    for word in words:
+        assert word in message
+
+
+def test_the_line_number_is_the_elements(tmp_path):
+    aero = _LIFT.replace("aero/qbar-psf", "aero/qbar-nonsense")
+    path = _write(tmp_path, aero)
+    line = next(i for i, text in enumerate(path.read_text().splitlines(), 1) if "qbar-nonsense" in text)
+    with pytest.raises(JSBSimError, match=f"mini.xml:{line}: <property>"):
+        JSBSimForces(load_jsbsim(path))
+
+
+def test_bad_sources_are_one_line(tmp_path, monkeypatch):
+    with pytest.raises(JSBSimError, match="no such file"):
+        load_jsbsim(tmp_path / "missing.xml")
+    with pytest.raises(JSBSimError, match="not a JSBSim aircraft: the root element is <plane>"):
+        load_jsbsim(_write(tmp_path, text="<plane/>"))
+    with pytest.raises(JSBSimError, match=r"mini.xml:3: not well-formed XML \(mismatched tag"):
+        load_jsbsim(_write(tmp_path, text="<fdm_config>\n<metrics>\n</fdm_config>"))
+    with pytest.raises(JSBSimError, match="no aircraft 'c999' in the jsbsim package"):
+        load_jsbsim("jsbsim:c999")
+    import importlib.util
+    real = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec", lambda name, *a: None if name == "jsbsim" else real(name, *a))
+    with pytest.raises(JSBSimError, match=r"pip install 'aerotraj\[jsbsim\]'"):
+        aircraft_model("jsbsim:c172p")
+
+
+def test_the_console_says_one_line_and_exits_2(tmp_path):
+    import subprocess
+    import sys
+    path = _write(tmp_path, _LIFT.replace("aero/qbar-psf", "aero/qbar-nonsense"))
+    run = subprocess.run([sys.executable, "-m", "aerotraj.cli", "trim", str(path), "--speed", "150"],
+                         capture_output=True, text=True, timeout=120)
+    assert run.returncode == 2
+    assert "Traceback" not in run.stderr and len(run.stderr.strip().splitlines()) == 1
+    assert "aero/qbar-nonsense" in run.stderr and "mini.xml:" in run.stderr

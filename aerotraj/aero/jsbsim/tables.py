@@ -6,7 +6,9 @@ of column keys followed by ``row-key values...`` lines (2-D), or one such 2-D bl
 ``<tableData breakPoint="...">`` (3-D). JSBSim interpolates linearly in each variable
 and holds the end values outside the breakpoints, which is
 ``Table(..., method="linear", extrapolate="clamp")``; ``method="cubic"`` or ``"pchip"``
-give smooth tables for optimisation.
+give smooth tables for optimisation. A smooth method needs enough breakpoints on every
+axis (cubic 4, pchip 3): a table with fewer on some axis takes the smoothest method its
+breakpoints allow (pchip, else linear: two or three points define no cubic).
 """
 
 from __future__ import annotations
@@ -85,8 +87,6 @@ def read_table(node: Node, name: str, method: str):
         On a table whose shape does not match its independent variables, or whose
         breakpoints do not increase.
     """
-    from ...tables import Table
-
     name = re.sub(r"[^A-Za-z0-9]+", "_", name).strip("_") or "table"
     order = {"row": 0, "column": 1, "table": 2}
     ivars = node.findall("independentVar")
@@ -135,23 +135,37 @@ def read_table(node: Node, name: str, method: str):
             grid = (keys, columns, breaks)
             values = np.stack([b[3] for b in blocks], axis=-1)
         else:
-            return _blended(name, blocks, breaks, method), [slots[i] for i in range(dims)]
-    table = Table(name, grid, values, method=method, extrapolate="clamp")
-    return table, [slots[i] for i in range(dims)]
+            return _blended(node, name, blocks, breaks, method), [slots[i] for i in range(dims)]
+    return _build(node, name, grid, values, method), [slots[i] for i in range(dims)]
 
 
-def _blended(name, blocks, breaks, method):
+def _method_for(grid, method: str) -> str:
+    """The smoothest method up to ``method`` that every axis of ``grid`` has breakpoints for."""
+    from ...tables import FEWEST_BREAKPOINTS
+
+    order = {"cubic": ("cubic", "pchip", "linear"), "pchip": ("pchip", "linear"), "linear": ("linear",)}[method]
+    fewest = min(len(g) for g in grid)
+    return next((m for m in order if fewest >= FEWEST_BREAKPOINTS[m]), "linear")
+
+
+def _build(node: Node, name, grid, values, method):
+    from ...tables import Table, TableError
+
+    try:
+        return Table(name, grid, values, method=_method_for(grid, method), extrapolate="clamp")
+    except TableError as exc:
+        raise node.error(str(exc)) from None
+
+
+def _blended(node, name, blocks, breaks, method):
     """A 3-D table whose breakpoint blocks have different grids.
 
     ``f(x, y, z) = Σ_k φ_k(z) f_k(x, y)`` with ``φ_k`` the table over the breakpoints of
     the k-th unit vector (for ``"linear"``, JSBSim's hat functions: the same linear
     interpolation between the two neighbouring blocks, clamped outside).
     """
-    from ...tables import Table
-
-    layers = [Table(f"{name}_{k}", (b[1], b[2]), b[3], method=method, extrapolate="clamp")
-              for k, b in enumerate(blocks)]
-    weights = [Table(f"{name}_w{k}", (breaks,), np.eye(len(breaks))[k], method=method, extrapolate="clamp")
+    layers = [_build(b[4], f"{name}_{k}", (b[1], b[2]), b[3], method) for k, b in enumerate(blocks)]
+    weights = [_build(node, f"{name}_w{k}", (breaks,), np.eye(len(breaks))[k], method)
                for k in range(len(breaks))]
 
     def evaluate(x, y, z):
