@@ -8,14 +8,19 @@ CG and inertia tensor.
 
 import math
 
-import casadi as ca
 import numpy as np
 import pytest
 
 jsbsim = pytest.importorskip("jsbsim")
 import jsbsim_reference as ref
 
-from aerotraj.aero.jsbsim import JSBSimError, JSBSimForces, jsbsim_root, load_jsbsim, shipped_aircraft
+from aerotraj.aero.jsbsim import (
+    JSBSimError,
+    JSBSimForces,
+    jsbsim_root,
+    load_jsbsim,
+    shipped_aircraft,
+)
 from aerotraj.models.aircraft import aircraft_model
 
 #: The shipped aircraft the importer cannot translate, and what its message names.
@@ -343,7 +348,7 @@ def test_the_console_says_one_line_and_exits_2(tmp_path):
     import sys
     path = _write(tmp_path, _LIFT.replace("aero/qbar-psf", "aero/qbar-nonsense"))
     run = subprocess.run([sys.executable, "-m", "aerotraj.cli", "trim", str(path), "--speed", "150"],
-                         capture_output=True, text=True, timeout=120)
+                         check=False, capture_output=True, text=True, timeout=120)
     assert run.returncode == 2
     assert "Traceback" not in run.stderr and len(run.stderr.strip().splitlines()) == 1
     assert "aero/qbar-nonsense" in run.stderr and "mini.xml:" in run.stderr

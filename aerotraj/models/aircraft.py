@@ -26,7 +26,7 @@ from .euler import euler_model
 from .flight import ConstantMass
 from .quaternion import quaternion_model
 
-__all__ = ["AircraftModel", "aircraft_model", "ATTITUDES"]
+__all__ = ["ATTITUDES", "AircraftModel", "aircraft_model"]
 
 #: Attitude representations: Euler angles (12 states) or a quaternion (13 states).
 ATTITUDES = {"euler": euler_model, "quaternion": quaternion_model}

@@ -10,7 +10,13 @@ sums the axes into the force and moment at the CG, :mod:`.propulsion` places the
 and :class:`.forces.JSBSimForces` is the force model.
 """
 
-from .aircraft import JSBSimAircraft, is_jsbsim_source, jsbsim_root, load_jsbsim, shipped_aircraft
+from .aircraft import (
+           JSBSimAircraft,
+           is_jsbsim_source,
+           jsbsim_root,
+           load_jsbsim,
+           shipped_aircraft,
+)
 from .forces import JSBSimForces
 from .xml import JSBSimError
 

@@ -18,8 +18,8 @@ JSBSim takes it from the previous time step, which at a steady state is the same
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import casadi as ca
 

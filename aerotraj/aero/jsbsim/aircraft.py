@@ -9,16 +9,16 @@
 from __future__ import annotations
 
 import importlib.util
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Mapping
 
 from .aerodynamics import Aerodynamics, read_aerodynamics
 from .mass import MassBalance, Metrics, read_mass_balance, read_metrics
 from .propulsion import Engine, read_propulsion
 from .xml import JSBSimError, Node, parse
 
-__all__ = ["JSBSimAircraft", "load_jsbsim", "jsbsim_root", "shipped_aircraft", "is_jsbsim_source"]
+__all__ = ["JSBSimAircraft", "is_jsbsim_source", "jsbsim_root", "load_jsbsim", "shipped_aircraft"]
 
 #: How to get the jsbsim package.
 INSTALL = "pip install 'aerotraj[jsbsim]'"

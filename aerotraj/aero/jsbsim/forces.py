@@ -22,10 +22,10 @@ from ..base import FlightState, ForceModel
 from .aerodynamics import wind_to_body
 from .aircraft import JSBSimAircraft
 from .functions import function_expression
-from .properties import CONTROLS, Properties, RHO_SL
+from .properties import CONTROL_DESCRIPTIONS, RHO_SL, Properties
 from .tables import TABLE_METHODS
 
-__all__ = ["JSBSimForces", "DENSITY_MODES"]
+__all__ = ["DENSITY_MODES", "JSBSimForces"]
 
 #: Density modes: parameters ``rho`` and ``a``, or the US 1976 atmosphere at h = −z_f.
 DENSITY_MODES = ("constant", "atmosphere")
@@ -76,7 +76,7 @@ class JSBSimForces(ForceModel):
                      "metrics/lh-ft": m.lh, "metrics/Sv-sqft": m.Sv, "metrics/lv-ft": m.lv}
         if aero.alpha_limits:
             constants["aero/alpha-min-rad"], constants["aero/alpha-max-rad"] = aero.alpha_limits
-        build = lambda node, prop: function_expression(node, prop, table_method)   # noqa: E731
+        build = lambda node, prop: function_expression(node, prop, table_method)
         alpha = ca.atan2(x["w"], x["u"])
         beta = ca.atan2(x["v"], ca.sqrt(x["u"] ** 2 + x["w"] ** 2))
         special = self._engine_properties(x)
@@ -97,10 +97,7 @@ class JSBSimForces(ForceModel):
         lift_drag = wind_to_body(alpha, beta).T @ F_aero
         normal = -(wind_to_body(alpha, beta).T @ (F_aero + F_T))[2]      # total force normal to the path
         self._props = props
-        controls = [Var(n, "rad", d) for n, d in (("de", "elevator position (fcs/elevator-pos-rad)"),
-                                                  ("da", "aileron position (fcs/left-aileron-pos-rad; "
-                                                         "right = -da)"),
-                                                  ("dr", "rudder position (fcs/rudder-pos-rad)"))]
+        controls = [Var(n, "rad", d) for n, d in CONTROL_DESCRIPTIONS.items()]
         syms = [props.control(v.name) for v in controls]
         if aircraft.engines:
             controls.append(Var("T", "lbf", f"total thrust of the {len(aircraft.engines)} engine(s)"))

@@ -10,14 +10,14 @@ components live in the FCS, not here) raise an error naming the element.
 from __future__ import annotations
 
 import math
-from typing import Callable
+from collections.abc import Callable
 
 import casadi as ca
 
 from .tables import read_table
 from .xml import Node
 
-__all__ = ["function_expression", "OPERATIONS"]
+__all__ = ["OPERATIONS", "function_expression"]
 
 
 def _fold(op):

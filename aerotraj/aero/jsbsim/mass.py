@@ -15,15 +15,15 @@ negatives), and are read as JSBSim reads them.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Mapping
 
 import numpy as np
 
 from .units import INCH, SLUG_PER_LB, to_unit
 from .xml import Node
 
-__all__ = ["Metrics", "MassBalance", "read_metrics", "read_mass_balance", "location"]
+__all__ = ["MassBalance", "Metrics", "location", "read_mass_balance", "read_metrics"]
 
 
 def location(node: Node) -> np.ndarray:

@@ -29,19 +29,20 @@ from __future__ import annotations
 
 import math
 import re
-from typing import Callable, Mapping
+from collections.abc import Callable, Mapping
 
 import casadi as ca
 
 from ...model import Var
 from .xml import Node
 
-__all__ = ["Properties", "parameter_name", "CONTROLS"]
+__all__ = ["CONTROLS", "CONTROL_DESCRIPTIONS", "Properties", "parameter_name"]
 
 #: The surface controls: JSBSim property -> (control, sign).
 CONTROLS = {"fcs/elevator-pos-rad": ("de", 1.0), "fcs/left-aileron-pos-rad": ("da", 1.0),
             "fcs/right-aileron-pos-rad": ("da", -1.0), "fcs/rudder-pos-rad": ("dr", 1.0)}
-_CONTROL_DESCRIPTIONS = {"de": "elevator position (fcs/elevator-pos-rad)",
+#: The surface controls' descriptions, in the model's order.
+CONTROL_DESCRIPTIONS = {"de": "elevator position (fcs/elevator-pos-rad)",
                          "da": "aileron position (fcs/left-aileron-pos-rad; right = -da)",
                          "dr": "rudder position (fcs/rudder-pos-rad)"}
 #: Parameters whose default is not 0.

@@ -19,7 +19,7 @@ import numpy as np
 
 from .xml import Node
 
-__all__ = ["read_table", "TABLE_METHODS"]
+__all__ = ["TABLE_METHODS", "read_table"]
 
 #: Interpolation methods offered: JSBSim's own ("linear") and smooth ones for optimisation.
 TABLE_METHODS = ("linear", "cubic", "pchip")

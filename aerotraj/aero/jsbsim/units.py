@@ -11,7 +11,7 @@ import math
 
 from .xml import Node
 
-__all__ = ["to_unit", "SLUG_PER_LB", "INCH"]
+__all__ = ["INCH", "SLUG_PER_LB", "to_unit"]
 
 #: JSBSim's pound-to-slug factor (``lbtoslug = 1/32.174049``).
 SLUG_PER_LB = 1.0 / 32.174049

@@ -12,7 +12,7 @@ from pathlib import Path
 
 from ..aircraft_data import AircraftDataError
 
-__all__ = ["Node", "JSBSimError", "parse"]
+__all__ = ["JSBSimError", "Node", "parse"]
 
 
 class JSBSimError(AircraftDataError):
@@ -46,6 +46,10 @@ class Node:
         Path of the file the element was read from.
     line : int
         Line of its start tag.
+    text : str
+        Its text (the character data directly inside it).
+    children : list of Node
+        Its child elements, in file order.
     """
 
     tag: str
@@ -53,7 +57,7 @@ class Node:
     file: str
     line: int
     text: str = ""
-    children: list["Node"] = field(default_factory=list)
+    children: list[Node] = field(default_factory=list)
 
     @property
     def where(self) -> str:
@@ -76,7 +80,7 @@ class Node:
         """
         return JSBSimError(self.where, self.label, problem)
 
-    def find(self, tag: str) -> "Node | None":
+    def find(self, tag: str) -> Node | None:
         """The first child named ``tag``, or None.
 
         Parameters
@@ -86,7 +90,7 @@ class Node:
         """
         return next((c for c in self.children if c.tag == tag), None)
 
-    def findall(self, tag: str) -> list["Node"]:
+    def findall(self, tag: str) -> list[Node]:
         """All children named ``tag``.
 
         Parameters
@@ -96,7 +100,7 @@ class Node:
         """
         return [c for c in self.children if c.tag == tag]
 
-    def elements(self) -> list["Node"]:
+    def elements(self) -> list[Node]:
         """Children that carry meaning (``description`` and ``documentation`` left out)."""
         return [c for c in self.children if c.tag not in ("description", "documentation")]
 
