@@ -8,6 +8,7 @@ CG and inertia tensor.
 
 import math
 
+import casadi as ca
 import numpy as np
 import pytest
 
@@ -352,3 +353,27 @@ def test_the_console_says_one_line_and_exits_2(tmp_path):
     assert run.returncode == 2
     assert "Traceback" not in run.stderr and len(run.stderr.strip().splitlines()) == 1
     assert "aero/qbar-nonsense" in run.stderr and "mini.xml:" in run.stderr
+
+
+def test_propeller_induced_velocity_is_jsbsims_momentum_theory():
+    """JSBSim flying with its engine running: the induced velocity of its thrust (c172p)."""
+    fdm = jsbsim.FGFDMExec(jsbsim.get_default_root_dir())
+    fdm.set_debug_level(0)
+    fdm.load_model("c172p")
+    fdm["ic/h-sl-ft"], fdm["ic/vt-fps"], fdm["ic/q-rad_sec"] = 4000.0, 150.0, 0.1
+    fdm.run_ic()
+    fdm["propulsion/set-running"] = -1
+    fdm["fcs/throttle-cmd-norm"], fdm["fcs/mixture-cmd-norm"] = 0.8, 0.9
+    for _ in range(600):
+        fdm.run()
+    fdm.suspend_integration()
+    fdm.run()
+    force = JSBSimForces(load_jsbsim("jsbsim:c172p"))
+    x = {n: ca.SX.sym(n) for n in ("u", "v", "w", "p", "q", "r", "rho", "T")}
+    vi = ca.Function("vi", list(x.values()), [force._engine_properties(x)["propulsion/engine/prop-induced-velocity_fps"]()])
+    names = ["velocities/u-aero-fps", "velocities/v-aero-fps", "velocities/w-aero-fps", "velocities/p-aero-rad_sec",
+             "velocities/q-aero-rad_sec", "velocities/r-aero-rad_sec", "atmosphere/rho-slugs_ft3",
+             "propulsion/engine/thrust-lbs"]
+    assert fdm["propulsion/engine/thrust-lbs"] > 100.0
+    assert float(vi(*[fdm[n] for n in names])) == pytest.approx(fdm["propulsion/engine/prop-induced-velocity_fps"],
+                                                                rel=1e-6)
