@@ -7,6 +7,7 @@ CG and inertia tensor.
 """
 
 import math
+from pathlib import Path
 
 import casadi as ca
 import numpy as np
@@ -171,6 +172,10 @@ def test_every_shipped_aircraft_imports_or_says_what_it_cannot_translate():
         assert f"{name}.xml:" in message or ".xml:" in message        # the file and the line
         assert "\n" not in message
     assert len(imported) >= 50
+    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    section = readme[readme.index("### Aircraft from JSBSim"):]
+    assert f"{len(imported)} import" in section
+    assert all(name in section for name in UNSUPPORTED)             # the README lists what does not
 
 
 def test_the_imported_model_is_the_rigid_body_on_those_forces():
