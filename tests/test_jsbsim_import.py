@@ -40,7 +40,7 @@ UNSUPPORTED = {
 }
 
 
-def _inputs(force: JSBSimForces, air: dict, phi: float, theta: float, W: float, h_sl: float):
+def _inputs(force: JSBSimForces, air: dict, phi: float, theta: float, W: float, h_sl: float, h_rho=None):
     """The force model's flight inputs at JSBSim's air data (α̇, β̇ through u̇ = 0, v̇, ẇ)."""
     u = air["V"] * math.cos(air["alpha"]) * math.cos(air["beta"])
     v = air["V"] * math.sin(air["beta"])
@@ -51,6 +51,7 @@ def _inputs(force: JSBSimForces, air: dict, phi: float, theta: float, W: float, 
     r_rp = force.aircraft.mass.to_body(force.aircraft.metrics.aero_rp)
     down = np.array([-math.sin(theta), math.sin(phi) * math.cos(theta), math.cos(phi) * math.cos(theta)])
     return [u, v, w, air["p_aero"], air["q_aero"], air["r_aero"], 0.0, vdot, wdot, h_sl, air["h_agl"],
+            h_sl if h_rho is None else h_rho,
             float(down @ r_rp), air["rho"], air["a"], W, phi, theta]
 
 
@@ -149,7 +150,7 @@ def test_overriding_a_point_mass_moves_weight_and_cg():
 
 def _nominal(force: JSBSimForces):
     W = force.aircraft.mass.W
-    inputs = [150.0, 2.0, 8.0, 0.01, 0.02, -0.01, 0.0, 0.0, 0.0, 5000.0, 5000.0, 0.0, 0.0020482, 1097.1, W, 0.0, 0.05]
+    inputs = [150.0, 2.0, 8.0, 0.01, 0.02, -0.01, 0.0, 0.0, 0.0, 5000.0, 5000.0, 5000.0, 0.0, 0.0020482, 1097.1, W, 0.0, 0.05]
     controls = [0.01] * len(force.controls)
     params = [v.default for v in force.parameters if v.name not in ("rho", "a")]
     return force.aerodynamics()(inputs, controls, params)
@@ -254,7 +255,7 @@ def _write(tmp_path, aero=_LIFT, text=None):
 
 
 def _state(force, u, w, rho=0.002):
-    return force.aerodynamics()([u, 0.0, w, 0, 0, 0, 0, 0, 0, 1000.0, 1000.0, 0.0, rho, 1100.0, 2200.0, 0, 0],
+    return force.aerodynamics()([u, 0.0, w, 0, 0, 0, 0, 0, 0, 1000.0, 1000.0, 1000.0, 0.0, rho, 1100.0, 2200.0, 0, 0],
                                 [0.0, 0.0, 0.0], [])
 
 
@@ -375,10 +376,50 @@ def test_propeller_induced_velocity_is_jsbsims_momentum_theory():
     fdm.run()
     force = JSBSimForces(load_jsbsim("jsbsim:c172p"))
     x = {n: ca.SX.sym(n) for n in ("u", "v", "w", "p", "q", "r", "rho", "T")}
-    vi = ca.Function("vi", list(x.values()), [force._engine_properties(x)["propulsion/engine/prop-induced-velocity_fps"]()])
+    vi = ca.Function("vi", list(x.values()), [force._engine_properties(x, [x["T"]])["propulsion/engine/prop-induced-velocity_fps"]()])
     names = ["velocities/u-aero-fps", "velocities/v-aero-fps", "velocities/w-aero-fps", "velocities/p-aero-rad_sec",
              "velocities/q-aero-rad_sec", "velocities/r-aero-rad_sec", "atmosphere/rho-slugs_ft3",
              "propulsion/engine/thrust-lbs"]
     assert fdm["propulsion/engine/thrust-lbs"] > 100.0
     assert float(vi(*[fdm[n] for n in names])) == pytest.approx(fdm["propulsion/engine/prop-induced-velocity_fps"],
                                                                 rel=1e-6)
+
+
+@pytest.mark.parametrize("name, command", [("737", 0.7), ("f16", 0.35)])    # f16: 0.5 is military power
+def test_turbine_thrust_and_its_moment_are_jsbsims(name, command):
+    """JSBSim flying with its engines running at a throttle, spools settled, then held."""
+    fdm = jsbsim.FGFDMExec(jsbsim.get_default_root_dir())
+    fdm.set_debug_level(0)
+    fdm.load_model(name)
+    fdm["ic/h-sl-ft"], fdm["ic/vt-fps"] = 20000.0, 600.0
+    fdm.run_ic()
+    fdm["propulsion/set-running"] = -1
+    engines = fdm.get_propulsion().get_num_engines()
+    for i in range(engines):
+        fdm[f"fcs/throttle-cmd-norm[{i}]"] = command
+    for _ in range(1500):
+        fdm.run()
+    fdm.suspend_integration()
+    fdm.run()
+    tanks = {n: fdm[f"propulsion/tank[{n[4:]}]/contents-lbs"]            # the fuel burnt moved the CG
+             for n in load_jsbsim(f"jsbsim:{name}").mass.masses if n.startswith("tank")}
+    force = JSBSimForces(load_jsbsim(f"jsbsim:{name}", masses=tanks), thrust="engines")
+    assert [c.name for c in force.controls] == ["de", "da", "dr", "throttle"]
+    air = {"V": fdm["velocities/vt-fps"], "alpha": fdm["aero/alpha-rad"], "beta": fdm["aero/beta-rad"],
+           "alphadot": 0.0, "betadot": 0.0, "p_aero": fdm["velocities/p-aero-rad_sec"],
+           "q_aero": fdm["velocities/q-aero-rad_sec"], "r_aero": fdm["velocities/r-aero-rad_sec"],
+           "h_agl": fdm["position/h-agl-ft"], "rho": fdm["atmosphere/rho-slugs_ft3"], "a": fdm["atmosphere/a-fps"]}
+    inputs = _inputs(force, air, fdm["attitude/phi-rad"], fdm["attitude/theta-rad"], force.aircraft.mass.W,
+                     fdm["position/h-sl-ft"], fdm["atmosphere/density-altitude"])
+    params = [fdm[p] for p in force.parameter_properties.values()]
+    throttle = fdm["fcs/throttle-pos-norm"]
+    assert 0.69 < throttle < 0.71
+    out = force.aerodynamics()(inputs, [0.0, 0.0, 0.0, throttle], params)
+    thrust = sum(fdm[f"propulsion/engine[{i}]/thrust-lbs"] for i in range(engines))
+    assert float(out[4][5]) == pytest.approx(thrust, rel=1e-9)
+    F_T = np.array(out[0] - out[2]).ravel()
+    M_T = np.array(out[1] - out[3]).ravel()
+    F_j = np.array([fdm[f"forces/fb{a}-prop-lbs"] for a in "xyz"])
+    M_j = np.array([fdm[f"moments/{a}-prop-lbsft"] for a in "lmn"])
+    assert F_T == pytest.approx(F_j, rel=1e-9, abs=1e-6 * thrust)
+    assert M_T == pytest.approx(M_j, rel=1e-9, abs=1e-6 * thrust)

@@ -85,7 +85,8 @@ class AircraftModel(Model):
 
 def aircraft_model(data: AircraftData | str | Path, attitude: str = "euler",
                    density: str = "constant", name: str | None = None, *,
-                   masses: dict | None = None, table_method: str = "linear") -> AircraftModel:
+                   masses: dict | None = None, table_method: str = "linear",
+                   thrust: str = "control") -> AircraftModel:
     """The rigid-body model of an aircraft data file or of a JSBSim aircraft.
 
     Parameters
@@ -109,6 +110,9 @@ def aircraft_model(data: AircraftData | str | Path, attitude: str = "euler",
         the file's (the fuel in the tanks is at its declared contents otherwise).
     table_method : {"linear", "cubic", "pchip"}
         JSBSim aircraft only: interpolation of the tables; ``"linear"`` is JSBSim's.
+    thrust : {"control", "engines"}
+        JSBSim aircraft only: the total thrust ``T`` as a control, or turbine engines at
+        a ``throttle`` control (their thrust tables; outputs ``T`` and ``fuel_flow``).
 
     Returns
     -------
@@ -136,10 +140,10 @@ def aircraft_model(data: AircraftData | str | Path, attitude: str = "euler",
         raise ValueError(f"density must be one of {', '.join(map(repr, DENSITY_MODES))}, "
                          f"got density={density!r}")
     if is_jsbsim_source(data):
-        return _jsbsim_model(load_jsbsim(data, masses), attitude, density, name, table_method)
-    if masses is not None or table_method != "linear":
-        raise ValueError("masses= and table_method= apply to JSBSim aircraft only ('jsbsim:NAME' or an "
-                         "XML file); leave them out for an aircraft data file")
+        return _jsbsim_model(load_jsbsim(data, masses), attitude, density, name, table_method, thrust)
+    if masses is not None or table_method != "linear" or thrust != "control":
+        raise ValueError("masses=, table_method= and thrust= apply to JSBSim aircraft only ('jsbsim:NAME' "
+                         "or an XML file); leave them out for an aircraft data file")
     if not isinstance(data, AircraftData):
         data = load_aircraft(data)
     mass = ConstantMass(W=data.W, Ixx=data.Ixx, Iyy=data.Iyy, Izz=data.Izz, Ixz=data.Ixz, g=data.g)
@@ -151,12 +155,12 @@ def aircraft_model(data: AircraftData | str | Path, attitude: str = "euler",
 
 
 def _jsbsim_model(aircraft: JSBSimAircraft, attitude: str, density: str, name: str | None,
-                  table_method: str) -> AircraftModel:
+                  table_method: str, thrust: str) -> AircraftModel:
     """The rigid-body model of an imported JSBSim aircraft (see :func:`aircraft_model`)."""
     inertia = aircraft.mass.inertia
     products = abs(inertia["Ixy"]) > 0.0 or abs(inertia["Iyz"]) > 0.0
     mass = ConstantMass(W=aircraft.mass.W, **{k: float(v) for k, v in inertia.items()}, products=products)
-    forces = JSBSimForces(aircraft, density=density, table_method=table_method)
+    forces = JSBSimForces(aircraft, density=density, table_method=table_method, thrust=thrust)
     model = ATTITUDES[attitude](forces, mass, name=name or f"{aircraft.name} (JSBSim, {attitude}, {density} density)",
                                 units="english")
     return AircraftModel(**{k: getattr(model, k) for k in Model.__dataclass_fields__},

@@ -25,13 +25,15 @@ from .functions import function_expression
 from .properties import CONTROL_DESCRIPTIONS, RHO_SL, Properties
 from .tables import TABLE_METHODS
 
-__all__ = ["DENSITY_MODES", "JSBSimForces"]
+__all__ = ["DENSITY_MODES", "THRUST_MODES", "JSBSimForces"]
 
+#: Thrust modes: the total thrust ``T`` as a control, or turbine engines at a ``throttle``.
+THRUST_MODES = ("control", "engines")
 #: Density modes: parameters ``rho`` and ``a``, or the US 1976 atmosphere at h = −z_f.
 DENSITY_MODES = ("constant", "atmosphere")
 #: Sea-level standard speed of sound [ft/s].
 A_SL = 1116.4499
-_INPUTS = ("u", "v", "w", "p", "q", "r", "udot", "vdot", "wdot", "h", "h_agl", "rp_down", "rho", "a", "W",
+_INPUTS = ("u", "v", "w", "p", "q", "r", "udot", "vdot", "wdot", "h", "h_agl", "h_rho", "rp_down", "rho", "a", "W",
            "phi", "theta", "T")
 
 
@@ -48,11 +50,16 @@ class JSBSimForces(ForceModel):
     table_method : {"linear", "cubic", "pchip"}
         Interpolation of the tables: ``"linear"`` is JSBSim's own (exact); the others are
         smooth for optimisation.
+    thrust : {"control", "engines"}
+        ``"control"``: the total thrust ``T`` [lbf] is a control, shared equally by the
+        engines; ``"engines"``: turbine engines give their steady thrust at the control
+        ``throttle`` (:class:`~aerotraj.aero.jsbsim.propulsion.Turbine`), with outputs
+        ``T`` and ``fuel_flow``.
 
     Attributes
     ----------
     controls : tuple of Var
-        ``de, da, dr`` [rad] and, with engines, ``T`` [lbf] (total thrust).
+        ``de, da, dr`` [rad] and, with engines, ``T`` [lbf] (total thrust) or ``throttle``.
     parameters : tuple of Var
         ``rho, a`` (constant density) and one per flap, gear, speed-brake or other
         ``fcs/`` property the aerodynamics read, and declared properties.
@@ -60,13 +67,22 @@ class JSBSimForces(ForceModel):
 
     sideslip = "analytic"
 
-    def __init__(self, aircraft: JSBSimAircraft, density: str = "constant", table_method: str = "linear"):
+    def __init__(self, aircraft: JSBSimAircraft, density: str = "constant", table_method: str = "linear",
+                 thrust: str = "control"):
+        if thrust not in THRUST_MODES:
+            raise ValueError(f"thrust must be one of {', '.join(map(repr, THRUST_MODES))}, got {thrust!r}")
+        if thrust == "engines":
+            other = sorted({e.kind for e in aircraft.engines if e.turbine is None})
+            if other or not aircraft.engines:
+                raise ValueError(f"thrust='engines' needs turbine engines; {aircraft.name} has "
+                                 f"{', '.join(other) or 'no engines'}: use thrust='control' (the thrust T "
+                                 f"as a control)")
         if density not in DENSITY_MODES:
             raise ValueError(f"density must be one of {', '.join(map(repr, DENSITY_MODES))}, got {density!r}")
         if table_method not in TABLE_METHODS:
             raise ValueError(f"table_method must be one of {', '.join(map(repr, TABLE_METHODS))}, "
                              f"got {table_method!r}")
-        self.aircraft, self.density, self.table_method = aircraft, density, table_method
+        self.aircraft, self.density, self.table_method, self.thrust = aircraft, density, table_method, thrust
         self.name = aircraft.name
         x = {n: ca.SX.sym(n) for n in _INPUTS}
         m, mass, aero = aircraft.metrics, aircraft.mass, aircraft.aero
@@ -79,8 +95,13 @@ class JSBSimForces(ForceModel):
         build = lambda node, prop: function_expression(node, prop, table_method)
         alpha = ca.atan2(x["w"], x["u"])
         beta = ca.atan2(x["v"], ca.sqrt(x["u"] ** 2 + x["w"] ** 2))
-        special = self._engine_properties(x)
+        shares: list = []                      # each engine's thrust, once the properties exist
+        special = self._engine_properties(x, shares)
         props = Properties(x, constants, aero.functions, aero.declared, build, special)
+        if thrust == "engines":
+            shares += [e.turbine.thrust(x["T"], lambda node: build(node, props)) for e in aircraft.engines]
+        else:
+            shares += [x["T"] / len(aircraft.engines)] * len(aircraft.engines)
         total: dict = {}
 
         def force_moment():
@@ -93,13 +114,17 @@ class JSBSimForces(ForceModel):
 
         props.special["aero/cl-squared"] = cl_squared
         F_aero, M_aero = force_moment()
-        F_T, M_T = self._thrust(x["T"])
+        F_T, M_T = self._thrust(shares)
         lift_drag = wind_to_body(alpha, beta).T @ F_aero
         normal = -(wind_to_body(alpha, beta).T @ (F_aero + F_T))[2]      # total force normal to the path
         self._props = props
         controls = [Var(n, "rad", d) for n, d in CONTROL_DESCRIPTIONS.items()]
         syms = [props.control(v.name) for v in controls]
-        if aircraft.engines:
+        if thrust == "engines":
+            controls.append(Var("throttle", "", f"throttle position of the {len(aircraft.engines)} engine(s) "
+                                                f"(0 idle, 1 military)"))
+            syms.append(x["T"])
+        elif aircraft.engines:
             controls.append(Var("T", "lbf", f"total thrust of the {len(aircraft.engines)} engine(s)"))
             syms.append(x["T"])
         self.controls = tuple(controls)
@@ -114,33 +139,42 @@ class JSBSimForces(ForceModel):
                                              ca.vertcat(*self._param_syms)],
             [F_aero + F_T, M_aero + M_T, F_aero, M_aero, ca.vertcat(qbar, props("velocities/mach"),
                                                                      -lift_drag[2], -lift_drag[0],
-                                                                     normal / x["W"])],
+                                                                     normal / x["W"], sum(shares, 0.0),
+                                                                     self._fuel_flow(shares))],
             ["inputs", "controls", "parameters"], ["F", "M", "F_aero", "M_aero", "extra"])
         self._control_names = [v.name for v in controls]
 
-    def _engine_properties(self, x) -> dict:
-        """Properties of the engines: each one's thrust and propeller induced velocity."""
+    def _fuel_flow(self, shares) -> ca.SX:
+        """Fuel flow [lbm/s] of the turbines, thrust × tsfc (0 with the thrust as a control)."""
+        if self.thrust != "engines":
+            return ca.SX(0.0)
+        return sum((T * e.turbine.tsfc / 3600.0 for T, e in zip(shares, self.aircraft.engines)), ca.SX(0.0))
+
+    def _engine_properties(self, x, shares: list) -> dict:
+        """Properties of the engines: each one's thrust and propeller induced velocity.
+
+        ``shares`` (each engine's thrust) is filled by the caller before any is read.
+        """
         engines, mass = self.aircraft.engines, self.aircraft.mass
         out = {}
         for i, eng in enumerate(engines):
-            share = x["T"] / len(engines)
             names = [f"propulsion/engine[{i}]"] + (["propulsion/engine"] if i == 0 else [])
             r_b = mass.to_body(eng.location)
             omega = ca.vertcat(x["p"], x["q"], x["r"])
             V_local = ca.vertcat(x["u"], x["v"], x["w"]) + ca.cross(omega, ca.DM(r_b))
             V_a = ca.dot(ca.DM(eng.direction), V_local)
             for base in names:
-                out[f"{base}/thrust-lbs"] = (lambda s=share: s)
+                out[f"{base}/thrust-lbs"] = (lambda k=i: shares[k])
                 if eng.diameter:
                     out[f"{base}/prop-induced-velocity_fps"] = (
-                        lambda e=eng, s=share, va=V_a: e.induced_velocity(s, x["rho"], va))
+                        lambda e=eng, k=i, va=V_a: e.induced_velocity(shares[k], x["rho"], va))
         return out
 
-    def _thrust(self, T):
+    def _thrust(self, shares):
         engines, mass = self.aircraft.engines, self.aircraft.mass
         F, M = ca.SX.zeros(3), ca.SX.zeros(3)
-        for eng in engines:
-            f = (T / len(engines)) * ca.DM(eng.direction)
+        for eng, share in zip(engines, shares):
+            f = share * ca.DM(eng.direction)
             F += f
             M += ca.cross(ca.DM(mass.to_body(eng.location)), f)
         return F, M
@@ -154,7 +188,7 @@ class JSBSimForces(ForceModel):
             air = atmosphere.standard_atmosphere(s.height, "english", smooth=True)
             rho, a = air.rho, air.a
         values = {"u": s.x["u"], "v": s.x["v"], "w": s.x["w"], "p": s.x["p"], "q": s.x["q"], "r": s.x["r"],
-                  "udot": s.xdot["u"], "vdot": s.xdot["v"], "wdot": s.xdot["w"], "h": s.height, "h_agl": s.height,
+                  "udot": s.xdot["u"], "vdot": s.xdot["v"], "wdot": s.xdot["w"], "h": s.height, "h_agl": s.height, "h_rho": s.height,
                   "rp_down": R[2, 0] * r_rp[0] + R[2, 1] * r_rp[1] + R[2, 2] * r_rp[2], "rho": rho, "a": a,
                   "W": s.W, "phi": ca.atan2(R[2, 1], R[2, 2]), "theta": -ca.asin(R[2, 0])}
         inputs = ca.vertcat(*[values[n] for n in _INPUTS if n != "T"])
@@ -192,6 +226,9 @@ class JSBSimForces(ForceModel):
                   (Var("n", "", "load factor (force normal to the path / weight)"), extra[4]),
                   (Var("CL", "", "lift coefficient, lift/(q̄ S)"), extra[2] / (extra[0] * self.aircraft.metrics.S)),
                   (Var("CD", "", "drag coefficient, drag/(q̄ S)"), extra[3] / (extra[0] * self.aircraft.metrics.S))]
+        if self.thrust == "engines":
+            result += [(Var("T", "lbf", "total thrust of the engines"), extra[5]),
+                       (Var("fuel_flow", "lbm/s", "fuel flow, thrust x tsfc"), extra[6])]
         if self.density == "atmosphere":
             result.append((Var("rho", "slug/ft^3", "air density (US 1976)"), rho))
         return result
@@ -219,10 +256,10 @@ class JSBSimForces(ForceModel):
     def aerodynamics(self):
         """The CasADi function ``(inputs, controls, parameters) -> F, M, F_aero, M_aero, extra``.
 
-        Its inputs are, in order, ``u v w p q r u̇ v̇ ẇ h h_agl d ρ a W φ θ`` (h above sea
-        level and h_agl above the ground, both −z_f in the model; d the reference point's
-        down offset from the CG [ft]); controls as :attr:`controls`; parameters
+        Its inputs are, in order, ``u v w p q r u̇ v̇ ẇ h h_agl h_ρ d ρ a W φ θ`` (h above
+        sea level, h_agl above the ground and the density altitude h_ρ, all −z_f in the
+        model; d the reference point's down offset from the CG [ft]); the controls; controls as :attr:`controls`; parameters
         the property parameters (without ``rho``, ``a``); ``extra`` holds q̄, Mach, lift,
-        drag and the load factor. For comparing with JSBSim at given states.
+        drag, the load factor, the total thrust and the fuel flow. For comparing with JSBSim at given states.
         """
         return self._function

@@ -72,8 +72,9 @@ class Properties:
     Parameters
     ----------
     inputs : dict of str to casadi.SX
-        The flight inputs: ``u v w p q r udot vdot wdot h h_agl rp_down rho a W phi theta``
-        (``h`` above sea level, ``h_agl`` above the ground).
+        The flight inputs: ``u v w p q r udot vdot wdot h h_agl h_rho rp_down rho a W phi
+        theta`` (``h`` above sea level, ``h_agl`` above the ground, ``h_rho`` the density
+        altitude).
     constants : dict of str to float
         Properties with a fixed value (``metrics/Sw-sqft``, ...).
     functions : dict of str to Node
@@ -225,7 +226,7 @@ class Properties:
             "velocities/ve-fps": lambda: V * ca.sqrt(x["rho"] / RHO_SL),
             "velocities/ve-kts": lambda: V * ca.sqrt(x["rho"] / RHO_SL) / KTS,
             "atmosphere/rho-slugs_ft3": lambda: x["rho"], "atmosphere/a-fps": lambda: x["a"],
-            "atmosphere/T-R": lambda: T,
+            "atmosphere/T-R": lambda: T, "atmosphere/density-altitude": lambda: x["h_rho"],
             "inertia/weight-lbs": lambda: x["W"], "inertia/mass-slugs": lambda: x["W"] / 32.174049,
             "position/h-sl-ft": lambda: x["h"], "position/h-agl-ft": lambda: x["h_agl"],
             "attitude/phi-rad": lambda: x["phi"], "attitude/roll-rad": lambda: x["phi"],

@@ -26,7 +26,7 @@ from .mass import location
 from .units import to_unit
 from .xml import Node, parse
 
-__all__ = ["Engine", "read_propulsion"]
+__all__ = ["Engine", "Turbine", "read_propulsion"]
 
 
 @dataclass(frozen=True)
@@ -45,6 +45,8 @@ class Engine:
         Unit thrust direction in body axes.
     diameter : float or None
         Propeller diameter [ft].
+    turbine : Turbine or None
+        A turbine engine's thrust tables.
     """
 
     kind: str
@@ -52,6 +54,7 @@ class Engine:
     location: np.ndarray
     direction: np.ndarray
     diameter: float | None
+    turbine: Turbine | None = None
 
     def induced_velocity(self, T_e, rho, V_a):
         """Momentum-theory induced velocity [ft/s] at thrust ``T_e`` [lbf].
@@ -68,6 +71,62 @@ class Engine:
         area = 0.25 * np.pi * self.diameter**2
         total = V_a * ca.fabs(V_a) + 2.0 * T_e / (rho * area)
         return 0.5 * (-V_a + ca.sign(total) * ca.sqrt(ca.fabs(total)))
+
+
+@dataclass(frozen=True)
+class Turbine:
+    """A turbine engine's steady thrust (JSBSim's FGTurbine with the spools settled).
+
+    At throttle δ the high-pressure spool settles at ``N2 = idle + δ (max − idle)``, so
+    ``T = T_idle + (T_mil0 − T_idle) f_mil(M, h_ρ) δ²`` with ``T_idle = T_mil0 f_idle(M, h_ρ)``
+    (``T_mil0`` the ``<milthrust>``, ``f_idle``, ``f_mil`` the ``IdleThrust`` and
+    ``MilThrust`` tables over Mach and density altitude), less the ``<bleed>`` fraction,
+    and the fuel flow is ``T × tsfc`` [lbm/h] (JSBSim also corrects the tsfc for
+    temperature and spool speed; that correction is not reproduced). Afterburning
+    (``AugThrust``) and water injection are not modelled: δ stays within [0, 1].
+
+    Attributes
+    ----------
+    milthrust : float
+        Sea-level static military thrust [lbf].
+    idle, mil : Node
+        The ``IdleThrust`` and ``MilThrust`` functions.
+    tsfc : float
+        Thrust-specific fuel consumption [lbm/(lbf h)].
+    bleed : float
+        Fraction of the thrust taken by bleed air.
+    """
+
+    milthrust: float
+    idle: Node
+    mil: Node
+    tsfc: float
+    bleed: float = 0.0
+
+    def thrust(self, throttle, build):
+        """Steady thrust [lbf] at ``throttle`` (0 idle … 1 military).
+
+        Parameters
+        ----------
+        throttle : casadi.SX
+            Throttle position δ.
+        build : callable
+            ``build(node) -> SX`` of a function element.
+        """
+        idle = self.milthrust * build(self.idle)
+        return (idle + (self.milthrust - idle) * build(self.mil) * throttle**2) * (1.0 - self.bleed)
+
+
+def _turbine(doc: Node) -> Turbine:
+    functions = {f.attrib.get("name"): f for f in doc.findall("function")}
+    missing = [n for n in ("IdleThrust", "MilThrust") if n not in functions]
+    if missing or doc.find("milthrust") is None:
+        raise doc.error(f"a turbine engine needs <milthrust> and the functions IdleThrust and MilThrust "
+                        f"(missing: {', '.join(missing) or 'milthrust'})")
+    tsfc, bleed = doc.find("tsfc"), doc.find("bleed")
+    return Turbine(milthrust=doc.find("milthrust").number(), idle=functions["IdleThrust"],
+                   mil=functions["MilThrust"], tsfc=0.0 if tsfc is None else tsfc.number(),
+                   bleed=0.0 if bleed is None else bleed.number())
 
 
 def _file(name: str, folders: list[Path], node: Node) -> Path:
@@ -110,7 +169,8 @@ def read_propulsion(node: Node | None, engine_folders: list[Path]) -> tuple[list
         return [], []
     engines = []
     for eng in node.findall("engine"):
-        kind = parse(_file(eng.attrib["file"], engine_folders, eng)).tag if "file" in eng.attrib else eng.tag
+        doc = parse(_file(eng.attrib["file"], engine_folders, eng)) if "file" in eng.attrib else eng
+        kind = doc.tag
         thr = eng.find("thruster")
         if thr is None:
             raise eng.error("an engine needs a <thruster>")
@@ -119,10 +179,11 @@ def read_propulsion(node: Node | None, engine_folders: list[Path]) -> tuple[list
             raise thr.error("a thruster needs a <location>")
         thruster, diameter = "direct", None
         if "file" in thr.attrib:
-            doc = parse(_file(thr.attrib["file"], engine_folders, thr))
-            thruster = doc.tag
-            if doc.find("diameter") is not None:
-                diameter = to_unit(doc.find("diameter"), "FT")
+            thr_doc = parse(_file(thr.attrib["file"], engine_folders, thr))
+            thruster = thr_doc.tag
+            if thr_doc.find("diameter") is not None:
+                diameter = to_unit(thr_doc.find("diameter"), "FT")
         engines.append(Engine(kind=kind, thruster=thruster, location=location(loc),
-                              direction=_direction(thr.find("orient")), diameter=diameter))
+                              direction=_direction(thr.find("orient")), diameter=diameter,
+                              turbine=_turbine(doc) if kind == "turbine_engine" else None))
     return engines, node.findall("tank")
