@@ -27,7 +27,6 @@ from aerotraj.models.aircraft import aircraft_model
 
 #: The shipped aircraft the importer cannot translate, and what its message names.
 UNSUPPORTED = {
-    "Boeing314": "velocities/vc-kts",
     "Camel": "moments/l-prop-lbsft",
     "J3Cub": "thrust-coefficient",
     "Submarine_Scout": "<limitation>",
@@ -50,9 +49,19 @@ def _inputs(force: JSBSimForces, air: dict, phi: float, theta: float, W: float, 
     vdot = (air["betadot"] * air["V"] ** 2 * math.sqrt(uw2) + v * w * wdot) / uw2
     r_rp = force.aircraft.mass.to_body(force.aircraft.metrics.aero_rp)
     down = np.array([-math.sin(theta), math.sin(phi) * math.cos(theta), math.cos(phi) * math.cos(theta)])
+    R = frames_R_be(phi, theta, 0.0)
+    v_e = R @ np.array([u, v, w])                       # no wind: the air velocity is over the ground
     return [u, v, w, air["p_aero"], air["q_aero"], air["r_aero"], 0.0, vdot, wdot, h_sl, air["h_agl"],
             h_sl if h_rho is None else h_rho,
-            float(down @ r_rp), air["rho"], air["a"], W, phi, theta]
+            float(down @ r_rp), *v_e, air["rho"], air["a"], W, phi, theta]
+
+
+def frames_R_be(phi, theta, psi):
+    """Body → local (north, east, down) rotation (Phillips 7.3.12)."""
+    cf, sf, ct, st, cp, sp = np.cos(phi), np.sin(phi), np.cos(theta), np.sin(theta), np.cos(psi), np.sin(psi)
+    return np.array([[ct * cp, sf * st * cp - cf * sp, cf * st * cp + sf * sp],
+                     [ct * sp, sf * st * sp + cf * cp, cf * st * sp - sf * cp],
+                     [-st, sf * ct, cf * ct]])
 
 
 def _random_parameter(prop: str, rng) -> float:
@@ -103,6 +112,7 @@ def compare_with_jsbsim(name: str, V: tuple, seed: int, states: int = 3) -> floa
     ("SGS", (60.0, 150.0)),            # a glider
     ("X15", (500.0, 3000.0)),          # a rocket plane, supersonic
     ("wrightFlyer1903", (30.0, 60.0)),  # 3-D tables whose blocks have different grids
+    ("Boeing314", (100.0, 300.0)),     # reads the calibrated airspeed
 ])
 def test_aerodynamic_forces_and_moments_are_jsbsims(name, speeds):
     assert compare_with_jsbsim(name, speeds, seed=16, states=4) <= 1e-6
@@ -150,7 +160,7 @@ def test_overriding_a_point_mass_moves_weight_and_cg():
 
 def _nominal(force: JSBSimForces):
     W = force.aircraft.mass.W
-    inputs = [150.0, 2.0, 8.0, 0.01, 0.02, -0.01, 0.0, 0.0, 0.0, 5000.0, 5000.0, 5000.0, 0.0, 0.0020482, 1097.1, W, 0.0, 0.05]
+    inputs = [150.0, 2.0, 8.0, 0.01, 0.02, -0.01, 0.0, 0.0, 0.0, 5000.0, 5000.0, 5000.0, 0.0, 150.0, 2.0, 8.0, 0.0020482, 1097.1, W, 0.0, 0.05]
     controls = [0.01] * len(force.controls)
     params = [v.default for v in force.parameters if v.name not in ("rho", "a")]
     return force.aerodynamics()(inputs, controls, params)
@@ -255,7 +265,8 @@ def _write(tmp_path, aero=_LIFT, text=None):
 
 
 def _state(force, u, w, rho=0.002):
-    return force.aerodynamics()([u, 0.0, w, 0, 0, 0, 0, 0, 0, 1000.0, 1000.0, 1000.0, 0.0, rho, 1100.0, 2200.0, 0, 0],
+    return force.aerodynamics()([u, 0.0, w, 0, 0, 0, 0, 0, 0, 1000.0, 1000.0, 1000.0, 0.0, u, 0.0, w, rho, 1100.0,
+                                 2200.0, 0, 0],
                                 [0.0, 0.0, 0.0], [])
 
 

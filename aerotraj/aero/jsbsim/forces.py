@@ -22,7 +22,7 @@ from ..base import FlightState, ForceModel
 from .aerodynamics import wind_to_body
 from .aircraft import JSBSimAircraft
 from .functions import function_expression
-from .properties import CONTROL_DESCRIPTIONS, RHO_SL, Properties
+from .properties import A_SL, CONTROL_DESCRIPTIONS, RHO_SL, Properties
 from .tables import TABLE_METHODS
 
 __all__ = ["DENSITY_MODES", "THRUST_MODES", "JSBSimForces"]
@@ -31,9 +31,7 @@ __all__ = ["DENSITY_MODES", "THRUST_MODES", "JSBSimForces"]
 THRUST_MODES = ("control", "engines")
 #: Density modes: parameters ``rho`` and ``a``, or the US 1976 atmosphere at h = −z_f.
 DENSITY_MODES = ("constant", "atmosphere")
-#: Sea-level standard speed of sound [ft/s].
-A_SL = 1116.4499
-_INPUTS = ("u", "v", "w", "p", "q", "r", "udot", "vdot", "wdot", "h", "h_agl", "h_rho", "rp_down", "rho", "a", "W",
+_INPUTS = ("u", "v", "w", "p", "q", "r", "udot", "vdot", "wdot", "h", "h_agl", "h_rho", "rp_down", "v_north", "v_east", "v_down", "rho", "a", "W",
            "phi", "theta", "T")
 
 
@@ -187,7 +185,9 @@ class JSBSimForces(ForceModel):
         else:
             air = atmosphere.standard_atmosphere(s.height, "english", smooth=True)
             rho, a = air.rho, air.a
-        values = {"u": s.x["u"], "v": s.x["v"], "w": s.x["w"], "p": s.x["p"], "q": s.x["q"], "r": s.x["r"],
+        wind = [s.p.get(n, 0.0) for n in ("V_wx", "V_wy", "V_wz")]
+        v_e = [R[i, 0] * s.x["u"] + R[i, 1] * s.x["v"] + R[i, 2] * s.x["w"] + wind[i] for i in range(3)]
+        values = {"v_north": v_e[0], "v_east": v_e[1], "v_down": v_e[2], "u": s.x["u"], "v": s.x["v"], "w": s.x["w"], "p": s.x["p"], "q": s.x["q"], "r": s.x["r"],
                   "udot": s.xdot["u"], "vdot": s.xdot["v"], "wdot": s.xdot["w"], "h": s.height, "h_agl": s.height, "h_rho": s.height,
                   "rp_down": R[2, 0] * r_rp[0] + R[2, 1] * r_rp[1] + R[2, 2] * r_rp[2], "rho": rho, "a": a,
                   "W": s.W, "phi": ca.atan2(R[2, 1], R[2, 2]), "theta": -ca.asin(R[2, 0])}
@@ -256,9 +256,10 @@ class JSBSimForces(ForceModel):
     def aerodynamics(self):
         """The CasADi function ``(inputs, controls, parameters) -> F, M, F_aero, M_aero, extra``.
 
-        Its inputs are, in order, ``u v w p q r u̇ v̇ ẇ h h_agl h_ρ d ρ a W φ θ`` (h above
-        sea level, h_agl above the ground and the density altitude h_ρ, all −z_f in the
-        model; d the reference point's down offset from the CG [ft]); the controls; controls as :attr:`controls`; parameters
+        Its inputs are, in order, ``u v w p q r u̇ v̇ ẇ h h_agl h_ρ d v_N v_E v_D ρ a W φ θ``
+        (h above sea level, h_agl above the ground and the density altitude h_ρ, all −z_f
+        in the model; d the reference point's down offset from the CG [ft]; v_N v_E v_D
+        the velocity relative to the ground, local axes [ft/s]); the controls; controls as :attr:`controls`; parameters
         the property parameters (without ``rho``, ``a``); ``extra`` holds q̄, Mach, lift,
         drag, the load factor, the total thrust and the fuel flow. For comparing with JSBSim at given states.
         """

@@ -7,6 +7,10 @@ flight inputs, JSBSim's definitions (FGAuxiliary, FGAerodynamics, FGFCS):
 * air-relative body velocity ``u v w`` and rates ``p q r`` (no wind gradient: JSBSim's
   ``*-aero`` rates equal the body rates), ``V = |(u, v, w)|``, ``α = atan2(w, u)``,
   ``β = atan2(v, √(u² + w²))`` (= Phillips 7.1.4), ``q̄ = ½ρV²``, ``M = V/a``;
+* the flight-path angle ``γ = atan2(−v_D, √(v_N² + v_E²))`` of the velocity over the
+  ground (wind included);
+* the equivalent and calibrated airspeeds (``p = ρ a²/γ``, the impact pressure
+  isentropic below Mach 1, Rayleigh's pitot formula above);
 * ``α̇ = (u ẇ − w u̇)/(u² + w²)``, ``β̇ = (v̇ (u² + w²) − v (u u̇ + w ẇ))/(V² √(u² + w²))``;
 * ``bi2vel = b/(2V)``, ``ci2vel = c̄/(2V)``, ``h_b-cg-ft = h/b``,
   ``h_b-mac-ft = (h − d)/b`` with d the down component of the reference point's
@@ -72,9 +76,10 @@ class Properties:
     Parameters
     ----------
     inputs : dict of str to casadi.SX
-        The flight inputs: ``u v w p q r udot vdot wdot h h_agl h_rho rp_down rho a W phi
-        theta`` (``h`` above sea level, ``h_agl`` above the ground, ``h_rho`` the density
-        altitude).
+        The flight inputs: ``u v w p q r udot vdot wdot h h_agl h_rho rp_down v_north
+        v_east v_down rho a W phi theta`` (``h`` above sea level, ``h_agl`` above the
+        ground, ``h_rho`` the density altitude, ``v_*`` the velocity over the ground in
+        local axes).
     constants : dict of str to float
         Properties with a fixed value (``metrics/Sw-sqft``, ...).
     functions : dict of str to Node
@@ -225,7 +230,12 @@ class Properties:
             "velocities/vt-fps": lambda: V, "velocities/mach": lambda: V / x["a"],
             "velocities/ve-fps": lambda: V * ca.sqrt(x["rho"] / RHO_SL),
             "velocities/ve-kts": lambda: V * ca.sqrt(x["rho"] / RHO_SL) / KTS,
+            "velocities/vc-fps": lambda: _calibrated(V / x["a"], x["rho"] * x["a"] ** 2 / GAMMA),
+            "velocities/vc-kts": lambda: _calibrated(V / x["a"], x["rho"] * x["a"] ** 2 / GAMMA) / KTS,
             "atmosphere/rho-slugs_ft3": lambda: x["rho"], "atmosphere/a-fps": lambda: x["a"],
+            "flight-path/gamma-rad": lambda: ca.atan2(-x["v_down"], ca.sqrt(x["v_north"] ** 2 + x["v_east"] ** 2)),
+            "velocities/v-down-fps": lambda: x["v_down"], "velocities/v-north-fps": lambda: x["v_north"],
+            "velocities/v-east-fps": lambda: x["v_east"],
             "atmosphere/T-R": lambda: T, "atmosphere/density-altitude": lambda: x["h_rho"],
             "inertia/weight-lbs": lambda: x["W"], "inertia/mass-slugs": lambda: x["W"] / 32.174049,
             "position/h-sl-ft": lambda: x["h"], "position/h-agl-ft": lambda: x["h_agl"],
@@ -242,6 +252,22 @@ class Properties:
         return out
 
 
-#: JSBSim's sea-level standard density [slug/ft³] and knot [ft/s].
+#: JSBSim's sea-level standard density [slug/ft³], pressure [lbf/ft²], speed of sound
+#: [ft/s], and the knot [ft/s].
 RHO_SL = 0.0023768907688269184
-KTS = 1.68781
+P_SL = 2116.228
+A_SL = 1116.4485575897318
+KTS = 1852.0 / 0.3048 / 3600.0
+
+
+def _calibrated(mach, p):
+    """Calibrated airspeed [ft/s] at Mach ``mach`` and static pressure ``p`` [lbf/ft²].
+
+    The impact pressure ``q_c`` is isentropic below Mach 1 and behind a normal shock
+    (Rayleigh's pitot formula) above; the calibrated speed is the sea-level speed with
+    the same impact pressure, ``a₀ √(5 ((q_c/p₀ + 1)^(2/7) − 1))`` (exact while that speed
+    is subsonic).
+    """
+    total = ca.if_else(mach < 1.0, p * (1.0 + 0.2 * mach**2) ** 3.5,
+                       p * 166.92158009316827 * mach**7 / ca.fmax(7.0 * mach**2 - 1.0, 1e-12) ** 2.5)
+    return A_SL * ca.sqrt(5.0 * ((( total - p) / P_SL + 1.0) ** (2.0 / 7.0) - 1.0))
