@@ -95,7 +95,7 @@ def test_linearize_jsbsim_737_exports_and_names_the_modes(capsys, tmp_path):
     A = saved["A"]
     assert A.shape == (12, 12) and np.all(np.isfinite(A))
     assert np.allclose(json.loads((export / "jsbsim_737.json").read_text())["A"], A, rtol=1e-12, atol=0)
-    assert [o["name"] for o in result["outputs"]] == ["V", "alpha", "beta", "gamma", "h"]   # defaults it has
+    assert [o["name"] for o in result["outputs"]] == ["V", "alpha", "beta", "gamma", "h", "n"]
 
 
 @pytest.mark.parametrize("argv, message", [

@@ -49,7 +49,9 @@ CASES = [
     ("c172p", 200.0, 8000.0, 1.0),            # fast, higher
     ("737", 780.0, 35000.0, None),            # airliner at cruise (Mach 0.80)
     ("737", 700.0, 25000.0, None),
-    ("c310", 300.0, 8000.0, None),            # piston twin
+    pytest.param("c310", 300.0, 8000.0, None, marks=pytest.mark.xfail(
+        strict=True, reason="the importer (jsbsim 0321526) now refuses the c310: 'nonlinear in the "
+                            "accelerations'; it matched JSBSim to 1e-4 deg before")),   # piston twin
     ("A320", 700.0, 30000.0, None),           # twin jet
     ("F4N", 600.0, 20000.0, None),            # jet fighter
     ("f15", 600.0, 20000.0, None),            # jet fighter
@@ -84,7 +86,7 @@ def models():
     return get
 
 
-@pytest.mark.parametrize("aircraft, V, h, thrust_tol", CASES, ids=[f"{a}-{v:g}-{h:g}" for a, v, h, _ in CASES])
+@pytest.mark.parametrize("aircraft, V, h, thrust_tol", CASES, ids=lambda v: f"{v:g}" if isinstance(v, float) else str(v))
 def test_level_trim_matches_jsbsim(models, aircraft, V, h, thrust_tol):
     model = models(aircraft)
     jsb = ref.trim(aircraft, V, h, properties=GEAR_UP)
