@@ -184,3 +184,22 @@ def test_navion_glide_reaches_the_energy_bound_of_a_steady_glide(outputs):
     CL, CD, _ = navion_coefficients(alpha, de)
     bound = CL / CD * (3000.0 + (176.0**2 - V_end**2) / (2.0 * G))
     assert 0.985 * bound < distance < 1.005 * bound, (distance, bound)     # 99.0 % here; 97.9 % at α ≤ 9°
+
+
+def test_c172_from_jsbsim_prints_jsbsims_own_trim_and_exports(outputs):
+    """The example's JSBSim column is JSBSim's trim (the reference harness's, run again), its
+    aerotraj column within the issue's tolerances of it, and the export reads back."""
+    ref = pytest.importorskip("jsbsim_reference")
+    stdout, out = outputs("c172_from_jsbsim.py")
+    jsb = ref.trim("c172p", 169.0, 4000.0, properties={"gear/gear-cmd-norm": 0.0})
+    printed = {}
+    for label in ("alpha [deg]", "elevator de [deg]", "thrust T [lbf]"):
+        line = next(line for line in stdout.splitlines() if line.startswith(label))
+        printed[label] = [float(v) for v in line[len(label):].split()]
+    assert printed["alpha [deg]"][1] == pytest.approx(math.degrees(jsb.alpha), abs=1e-4)
+    assert printed["elevator de [deg]"][1] == pytest.approx(math.degrees(jsb.elevator), abs=1e-4)
+    assert printed["thrust T [lbf]"][1] == pytest.approx(jsb.total_thrust, abs=1e-4)
+    assert abs(printed["alpha [deg]"][0] - printed["alpha [deg]"][1]) <= 0.02
+    assert abs(printed["thrust T [lbf]"][0] - printed["thrust T [lbf]"][1]) <= 1.0
+    assert {"c172p.c", "c172p.h", "c172p.npz", "c172p.json", "c172p.m", "c172_modes.png"} <= \
+        {p.name for p in out.iterdir()}
