@@ -262,12 +262,38 @@ def solve_accelerations(rates: ca.SX, placeholders: ca.SX, what: str) -> ca.SX:
     """
     if not ca.depends_on(rates, placeholders):
         return rates
+    zero = ca.SX.zeros(placeholders.shape)
     J = ca.jacobian(rates, placeholders)
+    G0 = ca.substitute(rates, placeholders, zero)
     if ca.depends_on(J, placeholders):
-        raise ModelInputError(f"force model {what!r} is nonlinear in the accelerations u̇..ṙ; "
-                              f"only linear dependence (such as α̇ terms, 7.5.5) is supported")
-    G0 = ca.substitute(rates, placeholders, ca.SX.zeros(placeholders.shape))
+        # Structurally, J also "depends" on a through the zero-seeded derivatives of call
+        # nodes (a table's cell look-up) multiplied by a; whether G is linear is then
+        # decided by evaluating G(x, a) − G(x, 0) − J(x, 0) a at a few points.
+        J = ca.substitute(J, placeholders, zero)
+        if not _linear(rates, placeholders, G0 + J @ placeholders):
+            raise ModelInputError(f"force model {what!r} is nonlinear in the accelerations u̇..ṙ; "
+                                  f"only linear dependence (such as α̇ terms, 7.5.5) is supported")
     return ca.solve(ca.SX.eye(rates.shape[0]) - J, G0)
+
+
+def _linear(rates: ca.SX, placeholders: ca.SX, linear: ca.SX) -> bool:
+    """Whether ``rates`` equals its linear part ``linear`` in ``placeholders`` at random points.
+
+    The other symbols are drawn in [0.5, 1.5] (a speed, a density, ... of order one), the
+    accelerations in [−1, 1]; points where the model is not finite are skipped.
+    """
+    import numpy as np
+
+    others = [s for s in ca.symvar(rates) if not ca.depends_on(s, placeholders)]
+    check = ca.Function("linearity", [ca.vertcat(*others), placeholders], [rates - linear, rates])
+    rng = np.random.default_rng(7)
+    for _ in range(6):
+        gap, value = (np.array(v).ravel() for v in check(rng.uniform(0.5, 1.5, len(others)),
+                                                         rng.uniform(-1.0, 1.0, placeholders.numel())))
+        finite = np.isfinite(gap) & np.isfinite(value)
+        if np.any(np.abs(gap[finite]) > 1e-9 * (1.0 + np.abs(value[finite]))):
+            return False
+    return True
 
 
 #: Body-axis velocity and rate states shared by the 6-DOF models (7.2.20).

@@ -24,6 +24,7 @@ from .aircraft import JSBSimAircraft
 from .functions import function_expression
 from .properties import A_SL, CONTROL_DESCRIPTIONS, RHO_SL, Properties
 from .tables import TABLE_METHODS
+from .xml import JSBSimError
 
 __all__ = ["DENSITY_MODES", "THRUST_MODES", "JSBSimForces"]
 
@@ -61,6 +62,10 @@ class JSBSimForces(ForceModel):
     parameters : tuple of Var
         ``rho, a`` (constant density) and one per flap, gear, speed-brake or other
         ``fcs/`` property the aerodynamics read, and declared properties.
+    linearized_cl_squared : bool
+        True if the model's ``aero/cl-squared`` is first order in α̇ (the lift has α̇ terms
+        and the drag reads ``cl-squared``: exactly, the forces would be quadratic in the
+        accelerations); exact at every steady state.
     """
 
     sideslip = "analytic"
@@ -107,10 +112,8 @@ class JSBSimForces(ForceModel):
                 total["F"], total["M"] = aero.forces(props, build, alpha, beta, r_rp, m.cbar)
             return total["F"], total["M"]
 
-        def cl_squared():
-            return (aero.lift(props, build, alpha) / (m.S * props("aero/qbar-psf"))) ** 2
-
-        props.special["aero/cl-squared"] = cl_squared
+        c2 = ca.SX.sym("cl_squared")               # stands for aero/cl-squared until the lift is known
+        props.special["aero/cl-squared"] = lambda: c2
         F_aero, M_aero = force_moment()
         F_T, M_T = self._thrust(shares)
         lift_drag = wind_to_body(alpha, beta).T @ F_aero
@@ -132,15 +135,43 @@ class JSBSimForces(ForceModel):
         self._inputs = [x[n] for n in _INPUTS if n != "T"]
         self._param_syms = [s for _, s in props.parameters.values()]
         qbar = props("aero/qbar-psf")
-        self._function = ca.Function(
-            "jsbsim_" + re.sub(r"[^A-Za-z0-9]+", "_", aircraft.path.stem), [ca.vertcat(*self._inputs), ca.vertcat(*syms),
-                                             ca.vertcat(*self._param_syms)],
-            [F_aero + F_T, M_aero + M_T, F_aero, M_aero, ca.vertcat(qbar, props("velocities/mach"),
-                                                                     -lift_drag[2], -lift_drag[0],
-                                                                     normal / x["W"], sum(shares, 0.0),
-                                                                     self._fuel_flow(shares))],
-            ["inputs", "controls", "parameters"], ["F", "M", "F_aero", "M_aero", "extra"])
+        outs = [F_aero + F_T, M_aero + M_T, F_aero, M_aero,
+                ca.vertcat(qbar, props("velocities/mach"), -lift_drag[2], -lift_drag[0], normal / x["W"],
+                           sum(shares, 0.0), self._fuel_flow(shares))]
+        exact, model = self._cl_squared(outs, c2, props, build, alpha, x)
+        name = "jsbsim_" + re.sub(r"[^A-Za-z0-9]+", "_", aircraft.path.stem)
+        args = [ca.vertcat(*self._inputs), ca.vertcat(*syms), ca.vertcat(*self._param_syms)]
+        names = (["inputs", "controls", "parameters"], ["F", "M", "F_aero", "M_aero", "extra"])
+        self._function = ca.Function(name, args, exact, *names)
+        self._model_function = ca.Function(f"{name}_model", args, model, *names)
         self._control_names = [v.name for v in controls]
+
+    def _cl_squared(self, outs, c2, props, build, alpha, x):
+        """``outs`` with ``aero/cl-squared`` replaced: exactly, and as the model uses them.
+
+        The lift coefficient squared is ``(L/(q̄ S))²`` of the lift itself. The model's
+        outputs are written ``G(x, 0) + ∂G/∂a(x, 0) a`` in the accelerations ``a`` (u̇ v̇ ẇ,
+        through α̇ and β̇), the linear-implicit form the model assembly solves: the same
+        expressions wherever the forces are linear in α̇ and β̇. They are not where the
+        lift has α̇ terms and the drag reads ``cl-squared``; the model's ``cl-squared`` is
+        then first order in α̇ (exact at every steady state; JSBSim itself takes the
+        previous time step's lift) and :attr:`linearized_cl_squared` is True.
+        """
+        aero, m = self.aircraft.aero, self.aircraft.metrics
+        acc = ca.vertcat(x["udot"], x["vdot"], x["wdot"])
+        self.linearized_cl_squared = False
+        exact = outs
+        if any(ca.depends_on(o, c2) for o in outs):
+            lift = aero.lift(props, build, alpha)
+            if ca.depends_on(lift, c2):
+                raise JSBSimError(str(self.aircraft.path), "<axis name=\"LIFT\">",
+                                  "the lift reads aero/cl-squared, which is computed from the lift: a cycle")
+            exact = [ca.substitute(o, c2, (lift / (m.S * props("aero/qbar-psf"))) ** 2) for o in outs]
+            self.linearized_cl_squared = bool(ca.depends_on(lift, acc))
+        zero = ca.DM.zeros(3)
+        model = [ca.substitute(o, acc, zero) + ca.substitute(ca.jacobian(o, acc), acc, zero) @ acc
+                 if ca.depends_on(o, acc) else o for o in exact]
+        return exact, model
 
     def _fuel_flow(self, shares) -> ca.SX:
         """Fuel flow [lbm/s] of the turbines, thrust × tsfc (0 with the thrust as a control)."""
@@ -194,7 +225,7 @@ class JSBSimForces(ForceModel):
         inputs = ca.vertcat(*[values[n] for n in _INPUTS if n != "T"])
         controls = ca.vertcat(*[s.u[n] for n in self._control_names])
         params = ca.vertcat(*[s.p[v.name] for v, _ in self._props.parameters.values()])
-        return self._function(inputs, controls, params), rho
+        return self._model_function(inputs, controls, params), rho
 
     def __call__(self, state: FlightState):
         """Body force [lbf] and moment about the CG [ft·lbf].
