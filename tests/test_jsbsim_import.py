@@ -434,3 +434,36 @@ def test_turbine_thrust_and_its_moment_are_jsbsims(name, command):
     M_j = np.array([fdm[f"moments/{a}-prop-lbsft"] for a in "lmn"])
     assert F_T == pytest.approx(F_j, rel=1e-9, abs=1e-6 * thrust)
     assert M_T == pytest.approx(M_j, rel=1e-9, abs=1e-6 * thrust)
+
+
+def test_accelerations_behind_a_table_are_linear_and_a_square_is_refused():
+    from aerotraj.model import ModelInputError
+    from aerotraj.models.flight import solve_accelerations
+    from aerotraj.tables import Table
+
+    x, a = ca.SX.sym("x"), ca.SX.sym("a")
+    table = Table("t", ([0.0, 1.0, 2.0],), [1.0, 3.0, 2.0], method="linear")
+    solved = solve_accelerations(table(x) * a + x, a, "table")      # a = t(x) a + x
+    f = ca.Function("f", [x], [solved])
+    assert float(f(0.5)) == pytest.approx(0.5 / (1 - 2.0))
+    with pytest.raises(ModelInputError, match="nonlinear in the accelerations"):
+        solve_accelerations(table(x) * a**2 + x, a, "square")
+
+
+def test_cl_squared_of_an_alphadot_lift_is_first_order_in_alphadot():
+    """f22: the lift has α̇ terms and the drag reads cl-squared; the model is linear in α̇."""
+    assert not JSBSimForces(load_jsbsim("jsbsim:c172p")).linearized_cl_squared
+    force = JSBSimForces(load_jsbsim("jsbsim:f22"))
+    assert force.linearized_cl_squared
+    params = [v.default for v in force.parameters if v.name not in ("rho", "a")]
+
+    def drag(function, wdot):
+        inputs = [600.0, 0.0, 60.0, 0, 0, 0, 0, 0, wdot, 9000.0, 9000.0, 9000.0, 0.0, 600.0, 0.0, 60.0,
+                  0.0018, 1100.0, force.aircraft.mass.W, 0, 0.1]
+        return float(function(inputs, [0.0] * len(force.controls), params)[4][3])
+
+    exact, model = force.aerodynamics(), force._model_function
+    assert drag(model, 0.0) == drag(exact, 0.0)                        # steady: the same
+    gaps = [drag(exact, w) - drag(model, w) for w in (20.0, 40.0)]
+    assert gaps[0] != 0.0 and gaps[1] / gaps[0] == pytest.approx(4.0, rel=1e-3)   # second order
+    assert "u" in aircraft_model("jsbsim:f22").state_names            # and it assembles

@@ -19,8 +19,8 @@ Force models may depend on the accelerations ``u̇ … ṙ`` (downwash lag, the 
 from __future__ import annotations
 
 import re
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
-from typing import Callable, Mapping
 
 import casadi as ca
 
@@ -29,7 +29,7 @@ from ..aero.base import FlightState
 from ..model import Guard, ModelInputError, Var
 from ..units import G_ENGLISH
 
-__all__ = ["ConstantMass", "VariableMass", "WIND", "solve_accelerations", "flight_state", "ACCELERATIONS"]
+__all__ = ["ACCELERATIONS", "WIND", "ConstantMass", "VariableMass", "flight_state", "solve_accelerations"]
 
 #: Names of the acceleration placeholders in :attr:`FlightState.xdot`.
 ACCELERATIONS = ("u", "v", "w", "p", "q", "r")
