@@ -1,6 +1,6 @@
 """``<propulsion>``: where each engine's thrust acts, and a propeller's induced velocity.
 
-The thrust is the control ``T`` [lbf], the total of all engines, shared equally; each
+By default the thrust is the control ``T`` [lbf], the total of all engines, shared equally; each
 engine's share acts along its thruster's axis at the thruster's location (the moment
 about the CG included). A thruster oriented by ``pitch`` θ and ``yaw`` ψ pushes along
 ``(cos θ cos ψ, cos θ sin ψ, −sin θ)`` in body axes (JSBSim's FGForce). A propeller's
@@ -10,8 +10,9 @@ induced velocity follows from its thrust by momentum theory,
 
 (A = π D²/4 the disc, V_a the air speed along the shaft at the propeller), JSBSim's
 ``propulsion/engine[i]/prop-induced-velocity_fps`` that the propeller wash on the tail
-(``qbar-induced-psf``) reads. Engine dynamics, the engines' own thrust and power tables,
-propeller torque and P-factor are not modelled: the thrust is the control.
+(``qbar-induced-psf``) reads. A turbine engine can instead give its settled thrust from
+its tables at a throttle (:class:`Turbine`). Engine dynamics (spool-up), piston engines'
+power tables, propeller torque and P-factor are not modelled: their thrust is the control.
 """
 
 from __future__ import annotations
