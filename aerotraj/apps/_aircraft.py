@@ -21,7 +21,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..aero.aircraft_data import load_aircraft
+from ..aero.aircraft_data import AircraftDataError, load_aircraft
 from ..models.aircraft import aircraft_model
 from ._common import UsageError
 
@@ -105,7 +105,7 @@ def _imported(text: str):
         if (err.name or "").split(".")[0] != "jsbsim":
             raise
         raise UsageError(f"AIRCRAFT {text!r}: the jsbsim package is not installed; {INSTALL}") from None
-    except FileNotFoundError as err:
+    except (FileNotFoundError, AircraftDataError) as err:
         raise UsageError(f"AIRCRAFT {text!r}: {err}") from None
     except UnicodeDecodeError as err:
         raise UsageError(f"AIRCRAFT {text!r}: not UTF-8 text (byte {err.start}: {err.reason}); give a JSBSim "

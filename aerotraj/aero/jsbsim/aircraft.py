@@ -99,6 +99,9 @@ def _main_file(source: str | Path) -> tuple[Path, list[Path]]:
         return path, [path.parent / "Engines", root / "engine"]
     path = Path(source)
     if path.is_dir():
+        if not (path / f"{path.name}.xml").is_file():
+            raise JSBSimError(text, "", f"the folder holds no {path.name}.xml: give a JSBSim aircraft XML "
+                                        f"file, its folder (NAME/NAME.xml), or 'jsbsim:NAME'")
         path = path / f"{path.name}.xml"
     if not path.is_file():
         raise JSBSimError(text, "", "no such file: give a JSBSim aircraft XML file, its folder, or "
