@@ -119,8 +119,8 @@ def test_an_xml_that_is_not_an_aircraft_is_one_line(tmp_path):
     path.write_text('<?xml version="1.0"?>\n<turbine_engine name="x"/>\n')
     done = console("trim", str(path), "--speed", "100")
     assert done.returncode == 2
-    assert done.stderr.strip() == (f"aerotraj trim: error: {path}:2: <turbine_engine name=\"x\">: not a JSBSim aircraft: "
-                                   f"the root element is <turbine_engine>, not <fdm_config>")
+    assert done.stderr.strip() == (f"aerotraj trim: error: AIRCRAFT '{path}': {path}:2: <turbine_engine name=\"x\">: "
+                                   f"not a JSBSim aircraft: the root element is <turbine_engine>, not <fdm_config>")
 
 
 def test_jsbsim_not_installed_gives_the_install_command(monkeypatch, capsys):

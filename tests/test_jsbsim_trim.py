@@ -49,9 +49,7 @@ CASES = [
     ("c172p", 200.0, 8000.0, 1.0),            # fast, higher
     ("737", 780.0, 35000.0, None),            # airliner at cruise (Mach 0.80)
     ("737", 700.0, 25000.0, None),
-    pytest.param("c310", 300.0, 8000.0, None, marks=pytest.mark.xfail(
-        strict=True, reason="the importer (jsbsim 0321526) now refuses the c310: 'nonlinear in the "
-                            "accelerations'; it matched JSBSim to 1e-4 deg before")),   # piston twin
+    ("c310", 300.0, 8000.0, None),            # piston twin
     ("A320", 700.0, 30000.0, None),           # twin jet
     ("F4N", 600.0, 20000.0, None),            # jet fighter
     ("f15", 600.0, 20000.0, None),            # jet fighter

@@ -22,7 +22,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..aero.aircraft_data import load_aircraft
+from ..aero.aircraft_data import AircraftDataError, load_aircraft
 from ..aero.jsbsim import is_jsbsim_source
 from ..models.aircraft import aircraft_model
 from ._common import UsageError
@@ -90,7 +90,7 @@ def _imported(text: str):
                          f"folder, or jsbsim:NAME")
     try:
         model = aircraft_model(text, density="atmosphere")
-    except FileNotFoundError as err:
+    except (FileNotFoundError, AircraftDataError) as err:
         raise UsageError(f"AIRCRAFT {text!r}: {err}") from None
     except UnicodeDecodeError as err:
         raise UsageError(f"AIRCRAFT {text!r}: not UTF-8 text (byte {err.start}: {err.reason}); give a JSBSim "
