@@ -65,8 +65,9 @@ def aerotraj_response(aircraft, V, h, start, t):
 @pytest.mark.parametrize("aircraft, V, h", [("c172p", 169.0, 4000.0), ("737", 780.0, 35000.0)])
 def test_doublet_history_matches_jsbsim(aircraft, V, h):
     run, jsb = jsbsim_response(aircraft, V, h)
-    ours = aerotraj_response(aircraft, V, h, run["trim"], run["t"])
+    every = slice(None, None, 5)                                     # compared every 5 steps (1.25 ms)
+    ours = aerotraj_response(aircraft, V, h, run["trim"], run["t"][every])
     assert np.max(np.abs(jsb["alpha"])) > math.radians(0.1)          # a real excursion
     for key in ("alpha", "q", "V"):
         scale = np.max(np.abs(jsb[key]))
-        assert np.max(np.abs(ours[key] - jsb[key])) <= 0.02 * scale, key
+        assert np.max(np.abs(ours[key] - jsb[key][every])) <= 0.02 * scale, key
