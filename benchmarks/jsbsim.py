@@ -5,10 +5,10 @@ sides alike; compare the ratios of one run, not the absolute times):
 
 * **import**: ``aircraft_model("jsbsim:NAME")`` for each aircraft, the first build in
   this process (XML, function trees, the CasADi expression; target: c172p ≤ 1 s);
-* **trim**: ``aerotraj.trim`` of the c172p in level flight at a new speed each round (the
-  trim problem built once, as in a sweep) against JSBSim's ``simulation/do_simple_trim``
-  (full trim after ``run_ic`` at the same speed); target ≥ 10× faster. The first trim
-  (building the root finder) is printed beside it;
+* **trim**: ``aerotraj.trim`` of the c172p and the 737 in level flight at a new speed each
+  round (the trim problem built once, as in a sweep) against JSBSim's
+  ``simulation/do_simple_trim`` (full trim after ``run_ic`` at the same speed); target
+  ≥ 10× faster. The first trim (building the root finder) is printed beside it;
 * **linearization**: ``aerotraj.linearize`` at the trim (exact: CasADi's AD) against
   JSBSim's ``FGLinearization`` (finite differences of its simulation) at its own trim,
   with the agreement of the short-period and roll eigenvalues; target ≥ 100× faster;
@@ -44,7 +44,9 @@ from aerotraj.models.aircraft import aircraft_model  # noqa: E402
 
 AIRCRAFT = ("c172p", "737", "A320", "F4N", "f15", "SGS", "c310", "f16")
 TARGETS = {"import_c172p_s": 1.0, "trim_ratio": 10.0, "linearize_ratio": 100.0}
-SPEEDS = (130.0, 150.0, 169.0, 185.0, 200.0)               # c172p level trims [ft/s], 4000 ft
+#: Level trims timed: aircraft -> (speeds [ft/s], altitude [ft]).
+TRIMS = {"c172p": ((130.0, 150.0, 169.0, 185.0, 200.0), 4000.0),
+         "737": ((700.0, 740.0, 780.0, 800.0, 820.0), 35000.0)}
 H = 4000.0
 
 
@@ -69,11 +71,11 @@ def import_times(names) -> dict[str, float | str]:
     return times
 
 
-def jsbsim_trim_time(V: float) -> float:
-    """JSBSim's run_ic + full trim at V (a model loaded beforehand, as a sweep would)."""
+def jsbsim_trim_time(name: str, V: float, h: float) -> float:
+    """JSBSim's run_ic + full trim at V, h (a model loaded beforehand, as a sweep would)."""
     with ref._quiet() as quiet:
-        fdm = ref._new("c172p", quiet)
-        fdm["ic/lat-geod-deg"], fdm["ic/h-sl-ft"], fdm["ic/vt-fps"] = 45.0, H, V
+        fdm = ref._new(name, quiet)
+        fdm["ic/lat-geod-deg"], fdm["ic/h-sl-ft"], fdm["ic/vt-fps"] = 45.0, h, V
         fdm["gear/gear-cmd-norm"] = 0.0
         start = time.perf_counter()
         fdm.run_ic()
@@ -91,15 +93,18 @@ def main(argv=None) -> int:
     aerotraj.trim(aircraft_model("navion"), aerotraj.Level(V=176.0, h=0.0))    # modules loaded, not timed
     imports = import_times(args.aircraft)
 
+    trims = {}
+    for name, (speeds, h) in TRIMS.items():
+        model = aircraft_model(f"jsbsim:{name}")
+        first, _ = stopwatch(lambda: aerotraj.trim(model, aerotraj.Level(V=speeds[0], h=h)))
+        ours, theirs = [], []
+        for k in range(args.repeat):
+            log(f"trim {name} round {k + 1}/{args.repeat}")
+            for V in speeds:
+                ours.append(stopwatch(lambda: aerotraj.trim(model, aerotraj.Level(V=V + 0.1 * k, h=h)))[0])
+                theirs.append(jsbsim_trim_time(name, V + 0.1 * k, h))
+        trims[name] = (statistics.median(ours), statistics.median(theirs), first, len(speeds), h)
     model = aircraft_model("jsbsim:c172p")
-    first_trim, _ = stopwatch(lambda: aerotraj.trim(model, aerotraj.Level(V=SPEEDS[0], h=H)))
-    ours, theirs = [], []
-    for k in range(args.repeat):
-        log(f"trim round {k + 1}/{args.repeat}")
-        for V in SPEEDS:
-            ours.append(stopwatch(lambda: aerotraj.trim(model, aerotraj.Level(V=V + 0.1 * k, h=H)))[0])
-            theirs.append(jsbsim_trim_time(V + 0.1 * k))
-    trim_ours, trim_theirs = statistics.median(ours), statistics.median(theirs)
 
     log("linearization")
     jsb = ref.trim("c172p", 169.0, H, properties={"gear/gear-cmd-norm": 0.0})
@@ -141,9 +146,10 @@ def main(argv=None) -> int:
     print("import (first build in this process):")
     for name, t in imports.items():
         print(f"  {name:10s} {t:.3f} s" if isinstance(t, float) else f"  {name:10s} {t}")
-    print(f"trim, c172p level at {len(SPEEDS)} speeds x {args.repeat} rounds (medians): aerotraj {trim_ours * 1e3:.2f} ms "
-          f"(first, building the solver: {first_trim * 1e3:.0f} ms), JSBSim {trim_theirs * 1e3:.2f} ms: "
-          f"ratio {trim_theirs / trim_ours:.1f}x")
+    for name, (ours, theirs, first, n, h) in trims.items():
+        print(f"trim, {name} level at {n} speeds, {h:g} ft x {args.repeat} rounds (medians): aerotraj "
+              f"{ours * 1e3:.2f} ms (first, building the solver: {first * 1e3:.0f} ms), JSBSim {theirs * 1e3:.2f} ms: "
+              f"ratio {theirs / ours:.1f}x")
     print(f"linearization at 169 ft/s, 4000 ft (medians): aerotraj {statistics.median(lin_ours) * 1e3:.2f} ms, "
           f"JSBSim FGLinearization {statistics.median(lin_theirs) * 1e3:.0f} ms: ratio "
           f"{statistics.median(lin_theirs) / statistics.median(lin_ours):.0f}x")
@@ -158,8 +164,8 @@ def main(argv=None) -> int:
     c172p = imports.get("c172p")
     checks = [("import of the c172p <= 1 s", isinstance(c172p, float) and c172p <= TARGETS["import_c172p_s"],
                f"{c172p:.3f} s" if isinstance(c172p, float) else str(c172p)),
-              ("trim >= 10x faster than JSBSim's", trim_theirs / trim_ours >= TARGETS["trim_ratio"],
-               f"{trim_theirs / trim_ours:.1f}x"),
+              *[(f"trim of the {name} >= 10x faster than JSBSim's", theirs / ours >= TARGETS["trim_ratio"],
+                 f"{theirs / ours:.1f}x") for name, (ours, theirs, *_) in trims.items()],
               ("linearization >= 100x faster than JSBSim's", statistics.median(lin_theirs) / statistics.median(lin_ours)
                >= TARGETS["linearize_ratio"], f"{statistics.median(lin_theirs) / statistics.median(lin_ours):.0f}x"),
               ("linearization agrees (short period, roll within 1e-3)",
