@@ -11,6 +11,7 @@ import importlib.util
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -109,7 +110,6 @@ def test_bad_aircraft_arguments_are_one_line(argv, message):
     done = console(*argv)
     assert done.returncode == 2, done.stderr
     assert done.stdout == "" and len(done.stderr.strip().splitlines()) == 1
-    import re
     assert re.search(message, done.stderr), done.stderr
     assert "Traceback" not in done.stderr
 
