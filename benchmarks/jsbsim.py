@@ -23,7 +23,6 @@ to stderr, the table and the MET / NOT MET lines to stdout.
 from __future__ import annotations
 
 import argparse
-import math
 import statistics
 import sys
 import time
