@@ -22,6 +22,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..aero.aircraft_data import AircraftDataError, load_aircraft
+from ..aero.jsbsim import is_jsbsim_source
+from ..aero.jsbsim.aircraft import INSTALL
 from ..models.aircraft import aircraft_model
 from ._common import UsageError
 
@@ -30,8 +32,6 @@ __all__ = ["load_aircraft_argument", "is_jsbsim_source", "ImportedAircraft", "AI
 #: The help text of the AIRCRAFT argument.
 AIRCRAFT_HELP = ("aircraft: a built-in name (navion), a JSON data file, or from JSBSim: jsbsim:NAME (e.g. "
                  "jsbsim:c172p), a JSBSim aircraft .xml file or its folder")
-#: What to run when the jsbsim package is missing.
-INSTALL = "pip install 'aerotraj[jsbsim]'"
 
 
 @dataclass(frozen=True)
@@ -53,17 +53,6 @@ class ImportedAircraft:
     units: str = "english"
     V: float | None = None
     h: float | None = None
-
-
-def is_jsbsim_source(text: str) -> bool:
-    """True if AIRCRAFT names a JSBSim aircraft: ``jsbsim:NAME``, an ``.xml`` file or a folder.
-
-    Parameters
-    ----------
-    text : str
-        The AIRCRAFT argument.
-    """
-    return text.startswith("jsbsim:") or Path(text).suffix.lower() == ".xml" or Path(text).is_dir()
 
 
 def load_aircraft_argument(text: str, *, density: str = "constant"):
