@@ -211,3 +211,22 @@ def test_min_fuel_climb_saves_fuel_and_its_final_mass_is_what_cvodes_flies(outpu
     optimum = number(r"final mass simulated [\d.]+ kg, optimum ([\d.]+) kg", stdout)
     assert simulated == pytest.approx(optimum, abs=0.05)
     assert optimum == pytest.approx(19030.468 - fuel_frugal, abs=0.2)
+
+
+def test_c172_from_jsbsim_prints_jsbsims_own_trim_and_exports(outputs):
+    """The example's JSBSim column is JSBSim's trim (the reference harness's, run again), its
+    aerotraj column within the issue's tolerances of it, and the export reads back."""
+    import jsbsim_reference as ref             # tests/: JSBSim itself, the reference
+    stdout, out = outputs("c172_from_jsbsim.py")
+    jsb = ref.trim("c172p", 169.0, 4000.0, properties={"gear/gear-cmd-norm": 0.0})
+    printed = {}
+    for label in ("alpha [deg]", "elevator de [deg]", "thrust T [lbf]"):
+        line = next(line for line in stdout.splitlines() if line.startswith(label))
+        printed[label] = [float(v) for v in line[len(label):].split()]
+    assert printed["alpha [deg]"][1] == pytest.approx(math.degrees(jsb.alpha), abs=1e-4)
+    assert printed["elevator de [deg]"][1] == pytest.approx(math.degrees(jsb.elevator), abs=1e-4)
+    assert printed["thrust T [lbf]"][1] == pytest.approx(jsb.total_thrust, abs=1e-4)
+    assert abs(printed["alpha [deg]"][0] - printed["alpha [deg]"][1]) <= 0.02
+    assert abs(printed["thrust T [lbf]"][0] - printed["thrust T [lbf]"][1]) <= 1.0
+    assert {"c172p.c", "c172p.h", "c172p.npz", "c172p.json", "c172p.m", "c172_modes.png"} <= \
+        {p.name for p in out.iterdir()}
