@@ -296,7 +296,7 @@ def aerodynamics(aircraft: str, *, u: float, v: float, w: float, p: float = 0.0,
         _set_state(fdm, h=h, uvw=(u, v, w), pqr=(p, q, r), phi=phi, theta=theta, psi=psi, latitude=latitude)
         _hold(fdm, {**held, **(properties or {})})
         previous = None
-        for iteration in range(1, 101):
+        for iteration in range(1, 101):  # noqa: B007 (the count is reported after the loop)
             fdm.run()
             now = np.concatenate([[fdm["aero/alphadot-rad_sec"], fdm["aero/betadot-rad_sec"]],
                                   _read(fdm, _FORCES), _read(fdm, _MOMENTS)])

@@ -19,7 +19,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-pytest.importorskip("jsbsim")
 import jsbsim_reference as ref
 from test_jsbsim_trim import GEAR_UP
 

@@ -27,7 +27,6 @@ import math
 import numpy as np
 import pytest
 
-pytest.importorskip("jsbsim")
 import jsbsim_reference as ref
 from test_jsbsim_trim import GEAR_UP, matched_parameters
 

@@ -10,11 +10,10 @@ import math
 from pathlib import Path
 
 import casadi as ca
+import jsbsim
+import jsbsim_reference as ref
 import numpy as np
 import pytest
-
-jsbsim = pytest.importorskip("jsbsim")
-import jsbsim_reference as ref
 
 from aerotraj.aero.jsbsim import (
     JSBSimError,
@@ -160,7 +159,8 @@ def test_overriding_a_point_mass_moves_weight_and_cg():
 
 def _nominal(force: JSBSimForces):
     W = force.aircraft.mass.W
-    inputs = [150.0, 2.0, 8.0, 0.01, 0.02, -0.01, 0.0, 0.0, 0.0, 5000.0, 5000.0, 5000.0, 0.0, 150.0, 2.0, 8.0, 0.0020482, 1097.1, W, 0.0, 0.05]
+    inputs = [150.0, 2.0, 8.0, 0.01, 0.02, -0.01, 0.0, 0.0, 0.0, 5000.0, 5000.0, 5000.0, 0.0,
+              150.0, 2.0, 8.0, 0.0020482, 1097.1, W, 0.0, 0.05]
     controls = [0.01] * len(force.controls)
     params = [v.default for v in force.parameters if v.name not in ("rho", "a")]
     return force.aerodynamics()(inputs, controls, params)
@@ -387,7 +387,8 @@ def test_propeller_induced_velocity_is_jsbsims_momentum_theory():
     fdm.run()
     force = JSBSimForces(load_jsbsim("jsbsim:c172p"))
     x = {n: ca.SX.sym(n) for n in ("u", "v", "w", "p", "q", "r", "rho", "T")}
-    vi = ca.Function("vi", list(x.values()), [force._engine_properties(x, [x["T"]])["propulsion/engine/prop-induced-velocity_fps"]()])
+    induced = force._engine_properties(x, [x["T"]])["propulsion/engine/prop-induced-velocity_fps"]
+    vi = ca.Function("vi", list(x.values()), [induced()])
     names = ["velocities/u-aero-fps", "velocities/v-aero-fps", "velocities/w-aero-fps", "velocities/p-aero-rad_sec",
              "velocities/q-aero-rad_sec", "velocities/r-aero-rad_sec", "atmosphere/rho-slugs_ft3",
              "propulsion/engine/thrust-lbs"]

@@ -11,7 +11,6 @@ import math
 import numpy as np
 import pytest
 
-pytest.importorskip("jsbsim")
 import jsbsim_reference as ref
 
 FT = 0.3048

@@ -31,7 +31,6 @@ import numpy as np
 import pytest
 from scipy.optimize import fsolve
 
-pytest.importorskip("jsbsim")
 import jsbsim_reference as ref
 
 import aerotraj
@@ -84,7 +83,8 @@ def models():
     return get
 
 
-@pytest.mark.parametrize("aircraft, V, h, thrust_tol", CASES, ids=lambda v: f"{v:g}" if isinstance(v, float) else str(v))
+@pytest.mark.parametrize("aircraft, V, h, thrust_tol", CASES,
+                         ids=lambda v: f"{v:g}" if isinstance(v, float) else str(v))
 def test_level_trim_matches_jsbsim(models, aircraft, V, h, thrust_tol):
     model = models(aircraft)
     jsb = ref.trim(aircraft, V, h, properties=GEAR_UP)

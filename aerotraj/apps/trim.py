@@ -294,7 +294,9 @@ def _sweep_report(sweep, data, model) -> str:
             rows.append((f"{V:.1f}", "-", "-", "-", "-", "-", f"no trim ({', '.join(pt.limiting) or pt.status})"))
     first = sweep[0].condition
     what = "level flight" if isinstance(first, Level) else f"climb at gamma = {math.degrees(first.gamma):g}°"
-    table = format_table((f"V [{speed}]", "alpha [deg]", "theta [deg]", "de [deg]", f"T [{force}]", "CL" if lift == "CL" else f"lift [{force}]", "note"), rows)
+    lift_column = "CL" if lift == "CL" else f"lift [{force}]"
+    columns = (f"V [{speed}]", "alpha [deg]", "theta [deg]", "de [deg]", f"T [{force}]", lift_column, "note")
+    table = format_table(columns, rows)
     lines = [f"{data.name}: trim sweep, {what}, h = {first.h:g} {model.var('x_f').unit}", table]
     failed = [pt for pt in sweep if not pt.success]
     for reason in dict.fromkeys(pt.message.split(" within the limits: ", 1)[-1] for pt in failed):

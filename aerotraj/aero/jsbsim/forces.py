@@ -32,8 +32,8 @@ __all__ = ["DENSITY_MODES", "THRUST_MODES", "JSBSimForces"]
 THRUST_MODES = ("control", "engines")
 #: Density modes: parameters ``rho`` and ``a``, or the US 1976 atmosphere at h = −z_f.
 DENSITY_MODES = ("constant", "atmosphere")
-_INPUTS = ("u", "v", "w", "p", "q", "r", "udot", "vdot", "wdot", "h", "h_agl", "h_rho", "rp_down", "v_north", "v_east", "v_down", "rho", "a", "W",
-           "phi", "theta", "T")
+_INPUTS = ("u", "v", "w", "p", "q", "r", "udot", "vdot", "wdot", "h", "h_agl", "h_rho", "rp_down",
+           "v_north", "v_east", "v_down", "rho", "a", "W", "phi", "theta", "T")
 
 
 class JSBSimForces(ForceModel):
@@ -218,8 +218,10 @@ class JSBSimForces(ForceModel):
             rho, a = air.rho, air.a
         wind = [s.p.get(n, 0.0) for n in ("V_wx", "V_wy", "V_wz")]
         v_e = [R[i, 0] * s.x["u"] + R[i, 1] * s.x["v"] + R[i, 2] * s.x["w"] + wind[i] for i in range(3)]
-        values = {"v_north": v_e[0], "v_east": v_e[1], "v_down": v_e[2], "u": s.x["u"], "v": s.x["v"], "w": s.x["w"], "p": s.x["p"], "q": s.x["q"], "r": s.x["r"],
-                  "udot": s.xdot["u"], "vdot": s.xdot["v"], "wdot": s.xdot["w"], "h": s.height, "h_agl": s.height, "h_rho": s.height,
+        values = {"v_north": v_e[0], "v_east": v_e[1], "v_down": v_e[2],
+                  "u": s.x["u"], "v": s.x["v"], "w": s.x["w"], "p": s.x["p"], "q": s.x["q"], "r": s.x["r"],
+                  "udot": s.xdot["u"], "vdot": s.xdot["v"], "wdot": s.xdot["w"],
+                  "h": s.height, "h_agl": s.height, "h_rho": s.height,
                   "rp_down": R[2, 0] * r_rp[0] + R[2, 1] * r_rp[1] + R[2, 2] * r_rp[2], "rho": rho, "a": a,
                   "W": s.W, "phi": ca.atan2(R[2, 1], R[2, 2]), "theta": -ca.asin(R[2, 0])}
         inputs = ca.vertcat(*[values[n] for n in _INPUTS if n != "T"])
