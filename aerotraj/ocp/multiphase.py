@@ -20,18 +20,28 @@ objectives (:mod:`aerotraj.ocp.multiphase_solver`). The answer,
 :class:`~aerotraj.ocp.solution.Solution` per phase (``sol["coast"]``), so everything a
 single-phase solution offers — trajectory, ``final``, ``verify()`` — works per phase.
 
-Linkage. At the end of a phase and the start of the next, a *point* is the values of
-the phase's states, controls and independent variable (its span end or start) by name.
-``link(a, b)`` requires ``start_b[n] = end_a[n] + jump[n]`` for every state or
-independent variable ``n`` both points have (controls may jump; a general link can join
-them): the shared states, the span ends of two phases in the same independent
-variable, and across a change of independent variable the state that was the
-independent variable (a time phase's span end equals the time state ``t`` of a range
-phase, whose span start equals the range state ``x_f`` of the time phase). A link of
-span ends that are the same expression (``boost.span(0, t1)``, ``coast.span(t1, tf)``)
-adds no row (nor does a general link that is identically zero).
-``link(a, b, expr=f, equals=…)`` instead constrains any expression ``f(end, start)``
-of the two points.
+Linkage. At an end of a phase (its ``"initial"`` or ``"final"`` point), a *point* is
+the values of the phase's states, controls and independent variable (its span start or
+end) by name. ``link(a, b)`` requires ``initial_b[n] = final_a[n] + jump[n]`` for every
+state or independent variable ``n`` both points have (controls may jump; ``names=``
+may join them, or a general link): the shared states, the span ends of two phases in
+the same independent variable, and across a change of independent variable the state
+that was the independent variable (a time phase's span end equals the time state ``t``
+of a range phase, whose span start equals the range state ``x_f`` of the time phase).
+A link of span ends that are the same expression (``boost.span(0, t1)``,
+``coast.span(t1, tf)``) adds no row (nor does a general link that is identically zero).
+``link(a, b, expr=f, equals=…)`` instead constrains any expression ``f(point_a,
+point_b)`` of the two points.
+
+Branches and end points. Links form a tree, not only a chain: two phases linked from
+the same phase branch the flight there (a rejected and a continued takeoff both start
+at the engine failure). ``at=`` chooses which ends a link joins, as rockit's
+``at_t0``/``at_tf`` and dymos's ``loc_a``/``loc_b`` do: ``("final", "initial")`` by
+default, ``("initial", "initial")`` for phases leaving from the same start,
+``("final", "final")`` for two branches that must end alike (the balanced field: the
+rejected takeoff stops where the continued takeoff clears the obstacle,
+``link(rto, climb, at=("final", "final"), names=["r"])``). A phase ends at a stated
+event with :meth:`~aerotraj.ocp.problem.OptimalControlProblem.end_when`.
 """
 
 from __future__ import annotations
@@ -47,24 +57,32 @@ from .errors import ProblemError
 from .problem import Decision, OptimalControlProblem
 from .scaling import check_scale
 
-__all__ = ["MultiPhaseProblem", "Link"]
+__all__ = ["MultiPhaseProblem", "Link", "ENDS"]
+
+#: The two end points of a phase a link may join.
+ENDS = ("initial", "final")
 
 
 @dataclass(frozen=True)
 class Link:
-    """A linkage between the end of phase ``before`` and the start of phase ``after``.
+    """A linkage between an end point of phase ``before`` and an end point of phase ``after``.
 
     Attributes
     ----------
     before, after : str
         Phase names.
     jump : dict
-        ``start = end + jump`` per name (numbers or SX of shared variables and parameters).
+        ``point_after = point_before + jump`` per name (numbers or SX of shared variables
+        and parameters).
     expr : callable or None
-        ``expr(end, start) -> SX``: a general link ``lower <= expr <= upper`` instead of the
-        continuity of the shared names.
+        ``expr(point_before, point_after) -> SX``: a general link ``lower <= expr <= upper``
+        instead of the continuity of the shared names.
     lower, upper : float
         Bounds of ``expr``.
+    at : tuple of str
+        The ends joined, ``(end of before, end of after)``, each ``"initial"`` or ``"final"``.
+    names : tuple of str or None
+        The names made continuous (None: every state and independent variable both have).
     """
 
     before: str
@@ -73,6 +91,13 @@ class Link:
     expr: Callable | None
     lower: float
     upper: float
+    at: tuple = ("final", "initial")
+    names: tuple | None = None
+
+    @property
+    def continues(self) -> bool:
+        """Whether ``after`` starts where ``before`` is (a continuity link onto its initial point)."""
+        return self.expr is None and self.at[1] == "initial"
 
 
 class MultiPhaseProblem:
@@ -214,36 +239,60 @@ class MultiPhaseProblem:
         raise ProblemError(_unknown("phase", str(phase), list(self.phases)) if isinstance(phase, str)
                            else "link() takes phases made by this problem's phase() (or their names)")
 
-    def link(self, before, after, *, jump: Mapping | None = None, expr: Callable | None = None,
-             equals=None, lower=None, upper=None) -> None:
-        """Join the end of phase ``before`` to the start of phase ``after``.
+    def link(self, before, after, *, at=("final", "initial"), names=None, jump: Mapping | None = None,
+             expr: Callable | None = None, equals=None, lower=None, upper=None) -> None:
+        """Join an end point of phase ``before`` to an end point of phase ``after``.
 
         Parameters
         ----------
         before, after : OptimalControlProblem or str
-            Consecutive phases (or their names).
+            Two phases (or their names). Several phases linked from the same ``before``
+            branch the flight there.
+        at : (str, str), optional
+            Which ends are joined, ``(end of before, end of after)``, each ``"initial"``
+            or ``"final"``: ``("final", "initial")`` (default) continues ``before`` into
+            ``after``; ``("initial", "initial")`` starts both at one point;
+            ``("final", "final")`` makes two branches end alike.
+        names : sequence of str, optional
+            The names made continuous (states, the independent variable, controls):
+            default every state and independent variable both points have.
         jump : mapping of name to float or SX, optional
-            ``start = end + jump`` for these names (a dropped mass: ``{"m": -dm}``); the
-            others are continuous. Values may use shared variables and parameters.
+            ``point_after = point_before + jump`` for these names (a dropped mass:
+            ``{"m": -dm}``); the others are continuous. Values may use shared variables
+            and parameters.
         expr : callable, optional
-            ``expr(end, start) -> SX`` of the two points (dicts of the phases' states,
-            controls and independent variable by name, and shared symbols): a general
-            link, ``lower <= expr <= upper`` (or ``equals``), instead of continuity.
+            ``expr(point_before, point_after) -> SX`` of the two points (dicts of the
+            phases' states, controls and independent variable by name, and shared
+            symbols): a general link, ``lower <= expr <= upper`` (or ``equals``),
+            instead of continuity.
         equals, lower, upper : float, optional
             Bounds of ``expr``.
         """
         a, b = self._phase_name(before), self._phase_name(after)
         if a == b:
             raise ProblemError(f"link({a!r}, {b!r}): a phase cannot be linked to itself")
+        if isinstance(at, str) or len(tuple(at)) != 2 or any(end not in ENDS for end in at):
+            raise ProblemError(f"link({a!r}, {b!r}): at= must be a pair of ends, each 'initial' or 'final' "
+                               f"(e.g. at=('final', 'final')), got {at!r}")
+        at = tuple(at)
+        if names is not None:
+            if isinstance(names, str) or not all(isinstance(n, str) for n in names) or not names:
+                raise ProblemError(f"link({a!r}, {b!r}): names= must be a non-empty list of signal names, "
+                                   f"got {names!r}")
+            names = tuple(names)
         if expr is None:
             if equals is not None or lower is not None or upper is not None:
                 raise ProblemError("equals=, lower= and upper= bound a general link: give expr= too")
-            self.links.append(Link(a, b, dict(jump or {}), None, 0.0, 0.0))
+            if names is not None and jump and any(n not in names for n in jump):
+                raise ProblemError(f"link({a!r}, {b!r}): jump= names {[n for n in jump if n not in names]} "
+                                   f"outside names={list(names)}")
+            self.links.append(Link(a, b, dict(jump or {}), None, 0.0, 0.0, at, names))
             return
-        if jump:
-            raise ProblemError("give either jump= (continuity with jumps) or expr= (a general link), not both")
+        if jump or names is not None:
+            raise ProblemError("give either jump=/names= (continuity) or expr= (a general link), not both")
         if not callable(expr):
-            raise ProblemError(f"expr must be a callable expr(end, start) -> SX, got {type(expr).__name__}")
+            raise ProblemError(f"expr must be a callable expr(point_before, point_after) -> SX, "
+                               f"got {type(expr).__name__}")
         if equals is not None:
             if lower is not None or upper is not None:
                 raise ProblemError("a general link takes either equals= or lower=/upper=, not both")
@@ -254,7 +303,23 @@ class MultiPhaseProblem:
         hi = math.inf if upper is None else float(upper)
         if lo > hi:
             raise ProblemError(f"general link {a!r} → {b!r}: lower {lo} exceeds upper {hi}")
-        self.links.append(Link(a, b, {}, expr, lo, hi))
+        self.links.append(Link(a, b, {}, expr, lo, hi, at))
+
+    def source(self, name: str) -> tuple[str, str] | None:
+        """The phase ``name`` continues from and its end, ``(phase, "final" or "initial")``, or None.
+
+        The first continuity link onto the phase's initial point (:meth:`link`): a
+        branch starts where its source is.
+
+        Parameters
+        ----------
+        name : str
+            A phase name.
+        """
+        for link in self.links:
+            if link.after == name and link.continues:
+                return link.before, link.at[0]
+        return None
 
     def build(self, **options):
         """Transcribe every phase and the links into one NLP and create its Ipopt solver.

@@ -37,12 +37,12 @@ GUESS_STEPS = 5000
 
 
 def _point(solver: CollocationSolver, side: str, x: ca.SX, u: ca.SX, theta: ca.SX) -> dict:
-    """The states, controls and independent variable of a phase at its start or end, by name."""
+    """The states, controls and independent variable of a phase at its ``"initial"`` or ``"final"`` point."""
     m = solver.problem.model
     s0, sf = solver._span(theta)
     point = {n: x[i] for i, n in enumerate(m.state_names)}
     point.update({n: u[j] for j, n in enumerate(m.control_names)})
-    point[m.independent.name] = s0 if side == "start" else sf
+    point[m.independent.name] = s0 if side == "initial" else sf
     return point
 
 
@@ -165,10 +165,10 @@ class MultiPhaseSolver:
         return ca.vertcat(*syms) if syms else ca.SX(0, 1)
 
     def _end_indices(self, pname: str, side: str) -> np.ndarray:
-        """Global indices of a phase's states and controls at its first or last point."""
+        """Global indices of a phase's states and controls at its ``"initial"`` or ``"final"`` point."""
         ps = self.phases[pname]
         n_dec, nx, ncol, nu, ncu = ps._shape
-        col, ucol = (0, 0) if side == "start" else (ncol - 1, ncu - 1)
+        col, ucol = (0, 0) if side == "initial" else (ncol - 1, ncu - 1)
         local = np.concatenate([n_dec + col * nx + np.arange(nx), n_dec + nx * ncol + ucol * nu + np.arange(nu)])
         return self._wmap[pname][local.astype(int)]
 
@@ -182,16 +182,12 @@ class MultiPhaseSolver:
             a, b = self.phases[link.before], self.phases[link.after]
             xa, ua = ca.SX.sym("xa", a.problem.model.nx), ca.SX.sym("ua", a.problem.model.nu)
             xb, ub = ca.SX.sym("xb", b.problem.model.nx), ca.SX.sym("ub", b.problem.model.nu)
-            end = _point(a, "end", xa, ua, self._theta(link.before, P))
-            start = _point(b, "start", xb, ub, self._theta(link.after, P))
+            end = _point(a, link.at[0], xa, ua, self._theta(link.before, P))
+            start = _point(b, link.at[1], xb, ub, self._theta(link.after, P))
+            what = f"from {link.before!r} to {link.after!r}" + \
+                ("" if link.at == ("final", "initial") else f" ({link.at[0]} to {link.at[1]})")
             if link.expr is None:
-                a_names = (*a.problem.model.state_names, a.problem.model.independent.name)
-                b_names = (*b.problem.model.state_names, b.problem.model.independent.name)
-                names = [n for n in b_names if n in a_names]
-                unknown = [n for n in link.jump if n not in names]
-                if unknown:
-                    raise ProblemError(_unknown(f"name linked from {link.before!r} to {link.after!r}", unknown[0],
-                                                names))
+                names = self._linked_names(link, end, start, what)
                 exprs, kept = [], []
                 for n in names:
                     jump = link.jump.get(n, 0.0)
@@ -206,8 +202,8 @@ class MultiPhaseSolver:
                 try:
                     e = link.expr(dict(end), dict(start))
                 except (KeyError, TypeError) as err:
-                    raise ProblemError(f"the expression of link {link.before!r} → {link.after!r} failed: {err!r}; "
-                                       f"the points have {', '.join(end)} (end) and {', '.join(start)} (start)") \
+                    raise ProblemError(f"the expression of the link {what} failed: {err!r}; the points have "
+                                       f"{', '.join(end)} ({link.before}) and {', '.join(start)} ({link.after})") \
                         from None
                 e = e if isinstance(e, ca.SX) else ca.SX(e)
                 exprs = [] if ca.simplify(e).is_zero() else [e]        # identically zero: constrains nothing
@@ -221,11 +217,29 @@ class MultiPhaseSolver:
             g = ca.substitute(g, subs_from, subs_to)
             v = ca.vertcat(xa, ua, xb, ub, dec)
             fn = ca.Function(f"link_{link.before}_{link.after}", [v, P, ca.SX.sym("c", 0)], [g, ca.SX(0)])
-            index = np.concatenate([self._end_indices(link.before, "end"), self._end_indices(link.after, "start"),
-                                    np.arange(n_dec)]).astype(int)
+            index = np.concatenate([self._end_indices(link.before, link.at[0]),
+                                    self._end_indices(link.after, link.at[1]), np.arange(n_dec)]).astype(int)
             blocks.append(Block(fn, index[:, None], np.zeros((0, 1))))
             rows.append((lo, hi, scale, link, link_names))
         return blocks, rows
+
+    def _linked_names(self, link, point_a: dict, point_b: dict, what: str) -> list:
+        """The names a continuity link joins: ``link.names``, or every state and independent variable both have."""
+        if link.names is not None:
+            missing = [n for n in link.names if n not in point_a or n not in point_b]
+            if missing:
+                common = [n for n in point_b if n in point_a]
+                raise ProblemError(f"link {what}: names= has {missing[0]!r}, which is not a state, control or "
+                                   f"independent variable of both phases; they share: {', '.join(common)}")
+            names = list(link.names)
+        else:
+            models = (self.phases[link.before].problem.model, self.phases[link.after].problem.model)
+            a_names, b_names = ((*m.state_names, m.independent.name) for m in models)
+            names = [n for n in b_names if n in a_names]
+        unknown = [n for n in link.jump if n not in names]
+        if unknown:
+            raise ProblemError(_unknown(f"name linked {what}", unknown[0], names))
+        return names
 
     def _parameter_substitution(self, P: ca.SX):
         """Every phase's parameter symbols and their entries of the global parameter vector ``P``."""
@@ -272,35 +286,44 @@ class MultiPhaseSolver:
                                f"{', '.join(self.problem.variables) or '(none)'}")
         shared = {n: float(guess.get(n, d.guess)) for n, d in self.problem.variables.items()}
         w = np.zeros(self.n_variables)
-        previous = None
+        guessed: dict = {}
         for pname, ps in self.phases.items():
             mine = guess.get(pname)
             p_local = p[self._pmap[pname]]
             if mine is None or isinstance(mine, Mapping):
                 mine = {**shared, **dict(mine or {})}
-                if previous is not None:
-                    mine = self._continued(pname, ps, mine, previous, p, shared)
+                source = self._guess_source(pname, guessed)
+                if source is not None:
+                    mine = self._continued(pname, ps, mine, source, guessed[source[0]], p, shared)
             x = initial_guess(ps, mine, p_local)
             w[self._wmap[pname]] = x
-            previous = (pname, x)
+            guessed[pname] = x
         w[:len(shared)] = list(shared.values())
         return w
 
-    def _continued(self, pname, ps, given: dict, previous, p, shared: dict) -> dict:
-        """A phase's guess from the previous phase's guessed end (plus jumps), by simulation."""
+    def _guess_source(self, pname: str, guessed: dict) -> tuple | None:
+        """``(phase, end)`` whose guessed point a phase's guess starts from: its link's source, else the phase before."""
+        source = self.problem.source(pname)
+        if source is not None and source[0] in guessed:
+            return source
+        return (list(guessed)[-1], "final") if guessed else None
+
+    def _continued(self, pname, ps, given: dict, source: tuple, x_prev, p, shared: dict) -> dict:
+        """A phase's guess from its source phase's guessed end point (plus jumps), by simulation."""
         from ..simulate import simulate
 
         m = ps.problem.model
-        before, x_prev = previous
+        before, side = source
         prev = self.phases[before]
         p_local = p[self._pmap[pname]]
         decisions = np.array([float(given.get(n, d.guess)) for n, d in ps.problem.variables.items()])
         s0, sf = ps.span_values(decisions, p_local)
         dec_prev, Z_prev, _ = prev.unpack(x_prev)
-        point = dict(zip(prev.problem.model.state_names, Z_prev[:, -1]))
-        point[prev.problem.model.independent.name] = prev.span_values(dec_prev, p[self._pmap[before]])[1]
+        col, end = (0, 0) if side == "initial" else (-1, 1)
+        point = dict(zip(prev.problem.model.state_names, Z_prev[:, col]))
+        point[prev.problem.model.independent.name] = prev.span_values(dec_prev, p[self._pmap[before]])[end]
         for link in self.problem.links:
-            if link.before == before and link.after == pname:
+            if link.before == before and link.after == pname and link.continues and link.at[0] == side:
                 for n, jump in link.jump.items():
                     point[n] = point.get(n, np.nan) + self._shared_value(jump, shared, p)
         theta = np.concatenate([decisions, p_local])
@@ -493,17 +516,42 @@ class MultiPhaseSolution:
 
     @property
     def trajectory(self) -> Trajectory:
-        """The whole flight: the phases' trajectories joined along the first phase's independent variable.
+        """The whole flight: the phases' trajectories joined in order (:meth:`path` of every phase).
+
+        Raises
+        ------
+        ValueError
+            If the flight branches (two phases continue from one): join one branch with :meth:`path`.
+        """
+        problem = self.solver.problem
+        sources = [problem.source(n) for n in list(self.phases)[1:]]
+        branched = {s[0] for s in sources if s is not None and sum(t == s for t in sources) > 1}
+        if branched:
+            branches = [n for n in self.phases if (problem.source(n) or ("",))[0] in branched]
+            raise ValueError(f"the flight branches after phase {sorted(branched)[0]!r} (into {', '.join(branches)}): "
+                             f"join one branch with path(...), e.g. path({list(self.phases)[0]!r}, "
+                             f"{branches[0]!r})")
+        return self.path(*self.phases)
+
+    def path(self, *names: str) -> Trajectory:
+        """Phases' trajectories joined along the first one's independent variable: one branch of the flight.
 
         A later phase in another independent variable (range, 7.3.37) has the first
         one as a state and is sampled along it. At a junction the later phase's first
         point is kept (after a jump, the value just after it). The signals are those
         every phase has.
+
+        Parameters
+        ----------
+        *names : str
+            Phase names, in the order of the flight (``path("roll", "rejected")``).
         """
-        trajs = [s.trajectory for s in self.phases.values()]
+        if not names:
+            raise ValueError(f"path() needs phase names, in the order of the flight; phases: {', '.join(self.phases)}")
+        trajs = [self[n].trajectory for n in names]
         indep = trajs[0].independent
         common = [n for n in trajs[0].names if n != indep and all(n in t for t in trajs)]
-        for name, t in zip(self.phases, trajs):
+        for name, t in zip(names, trajs):
             if indep not in t:
                 raise ValueError(f"phase {name!r} has no signal {indep!r} (the first phase's independent variable) "
                                  f"to join the phases by")
@@ -518,7 +566,7 @@ class MultiPhaseSolution:
                           units={n: first.units.get(n, "") for n in (indep, *common)},
                           descriptions={n: first.descriptions.get(n, "") for n in (indep, *common)},
                           meta={"solver": "ipopt (multi-phase direct collocation)", "status": self.status,
-                                "success": self.success, "phases": list(self.phases),
+                                "success": self.success, "phases": list(names),
                                 "objective": self.objective, "variables": self.variables})
 
     def __repr__(self) -> str:

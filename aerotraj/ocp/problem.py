@@ -44,7 +44,10 @@ from .collocation import CollocationScheme, ControlScheme
 from .errors import ProblemError
 from .scaling import check_scale
 
-__all__ = ["OptimalControlProblem", "ProblemError", "Decision", "Condition", "PathBound"]
+__all__ = ["OptimalControlProblem", "ProblemError", "Decision", "Condition", "PathBound", "Event", "DIRECTIONS"]
+
+#: How an event's expression reaches its value: from below or from above.
+DIRECTIONS = ("rising", "falling")
 
 
 @dataclass(frozen=True)
@@ -101,7 +104,9 @@ class Condition:
 class PathBound:
     """``lower <= expr - offset <= upper`` at every mesh and collocation point.
 
-    ``name`` labels the bound; ``offset`` is an expression of parameters and variables.
+    ``name`` labels the bound; ``offset`` is an expression of parameters and variables;
+    ``final=False`` leaves the final point out (the side of an event, which its final
+    condition meets there: the bound would repeat that row, a degenerate NLP).
 
     Attributes
     ----------
@@ -116,6 +121,8 @@ class PathBound:
         numeric bounds).
     scale : float or None
         The user's scale of its rows (None: automatic, :mod:`aerotraj.ocp.scaling`).
+    final : bool
+        Whether it holds at the final point too (default) or only before it.
     """
 
     name: str
@@ -124,6 +131,29 @@ class PathBound:
     upper: float
     offset: ca.SX
     scale: float | None = None
+    final: bool = True
+
+
+@dataclass(frozen=True)
+class Event:
+    """The end of a phase at the first point where an expression reaches a value.
+
+    Attributes
+    ----------
+    name : str
+        Label (``"h = 10.668"``), of its final condition and path bound in reports.
+    expr : casadi.SX
+        The expression (a state, an output, any expression of the model's symbols).
+    value : casadi.SX
+        The value it reaches: a number or an expression of parameters and variables.
+    direction : {"rising", "falling"}
+        ``"rising"``: ``expr <= value`` until the end; ``"falling"``: ``expr >= value``.
+    """
+
+    name: str
+    expr: ca.SX
+    value: ca.SX
+    direction: str
 
 
 def _sx(value, what: str) -> ca.SX:
@@ -276,6 +306,7 @@ class OptimalControlProblem:
         self.initial_conditions: list[Condition] = []
         self.final_conditions: list[Condition] = []
         self.path_bounds: list[PathBound] = []
+        self.events: list[Event] = []
         self.terminal_cost = ca.SX(0)
         self.integral_cost = ca.SX(0)
         self.sense = 1.0
@@ -590,6 +621,44 @@ class OptimalControlProblem:
                 bounds = [replace(b, scale=check_scale(b.name, scale)) for b in bounds]
         self.path_bounds += bounds
 
+    def end_when(self, expr, value, *, direction: str, name: str | None = None) -> None:
+        """End the span when ``expr`` first reaches ``value``: an event (``h = 35 ft``, ``V = V1``).
+
+        The span's end must be free (``span(start, tf)`` with ``tf`` a decision
+        variable). The event is the first crossing, as a terminal event of an
+        integrator (scipy's ``solve_ivp`` events) is: the end satisfies
+        ``expr = value`` and, before it, the expression stays on the side it comes
+        from — ``expr <= value`` along the whole span for a ``"rising"`` event,
+        ``expr >= value`` for a ``"falling"`` one (a path bound at every mesh and
+        collocation point before the final one). A final condition alone (:meth:`final`) may instead stop
+        at a later crossing, wherever the solver's guess leads.
+
+        Parameters
+        ----------
+        expr : str or casadi.SX
+            A state or output name, or an expression of the model's symbols.
+        value : float or SX
+            The value reached: a number or an expression of parameters and variables
+            (a shared decision such as a decision speed ``V1``).
+        direction : {"rising", "falling"}
+            The expression rises to the value (stays below it before the end) or falls
+            to it (stays above it).
+        name : str, optional
+            Label in reports (default ``"expr = value"``).
+        """
+        if direction not in DIRECTIONS:
+            raise ProblemError(f"end_when: direction must be 'rising' (the expression stays below the value "
+                               f"until the end) or 'falling' (above it), got {direction!r}")
+        e = self._expr(expr, "event")
+        target = _sx(value, "event value")
+        if name is None:
+            name = f"{expr if isinstance(expr, str) else e} = {value}"
+        self.final(e, equals=target, name=f"event {name}")
+        lower, upper = (None, target) if direction == "rising" else (target, None)
+        before = self._condition(PathBound, f"before event {name}", e, None, lower, upper, "path bound")
+        self.path_bounds += [replace(b, final=False) for b in before]
+        self.events.append(Event(name, e, target, direction))
+
     def _scaled_name(self, expr: ca.SX) -> str | None:
         """The name of the state, control or decision ``expr`` is, or None."""
         if expr.is_symbolic():
@@ -686,6 +755,10 @@ class OptimalControlProblem:
             raise ProblemError("no span: call span(start, end) with the limits of the independent "
                                f"variable {self.model.independent.name!r} "
                                f"[{self.model.independent.unit}]")
+        decisions = [d.symbol for d in self.variables.values()]
+        if self.events and not (decisions and ca.depends_on(self.end, ca.vertcat(*decisions))):
+            raise ProblemError(f"the span ends at the event {self.events[0].name!r}, so its end must be free: "
+                               f"span(start, tf) with tf = variable('tf', guess=...) (got the end {self.end})")
         known = [self.model.x, self.model.u, self.model.p, self.model.s,
                  *[d.symbol for d in self.variables.values()], *[v[1] for v in self.parameters.values()]]
         known_set = {s.element_hash() for s in ca.symvar(ca.vertcat(*known))}

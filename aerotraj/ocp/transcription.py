@@ -329,8 +329,9 @@ class CollocationSolver:
             objective = ca.SX(0)
             if side == "final":
                 path_end, _ = pointwise(x, u, sf, th)
-                rows.append(path_end)
-                lo, hi = lo + path_lb, hi + path_ub
+                at_end = self._final_path_rows()
+                rows.append(path_end[at_end.tolist()] if at_end.size else ca.SX(0, 1))
+                lo, hi = lo + [path_lb[i] for i in at_end], hi + [path_ub[i] for i in at_end]
                 objective = sense * terminal(x, u, sf, th)
             g_side = ca.vertcat(*rows)
             if g_side.numel() == 0 and not ca.depends_on(objective, ca.vertcat(x, u, Pv)):
@@ -380,7 +381,8 @@ class CollocationSolver:
                 return nx + nu + n_dec + npath + j
             return {"state": 0, "control": nx, "decision": nx + nu}[kind[0]] + kind[1]
 
-        groups = np.concatenate([np.tile(per, N), [group(j, c) for j, c in enumerate(conds)], path]).astype(int)
+        groups = np.concatenate([np.tile(per, N), [group(j, c) for j, c in enumerate(conds)],
+                                 path[self._final_path_rows()]]).astype(int)
         assert groups.size == self.n_constraints, (groups.size, self.n_constraints)
         return groups
 
@@ -556,6 +558,10 @@ class CollocationSolver:
     def _path_constraints(self):
         return [b for b in self.problem.path_bounds if not self._is_variable_bound(b)]
 
+    def _final_path_rows(self) -> np.ndarray:
+        """Which path constraints hold at the final point too (an event's side stops before it)."""
+        return np.array([i for i, b in enumerate(self._path_constraints()) if b.final], dtype=int)
+
     def _variable_bounds(self, ncol):
         prob = self.problem
         m = prob.model
@@ -569,8 +575,9 @@ class CollocationSolver:
                 continue
             kind, i = self._plain(b.expr)
             lo_arr, up_arr = {"state": (lz, uz), "control": (lu, uu), "decision": (lp, up)}[kind]
-            lo_arr[i] = np.maximum(lo_arr[i], b.lower)
-            up_arr[i] = np.minimum(up_arr[i], b.upper)
+            at = i if b.final or kind == "decision" else (i, slice(0, -1))   # an event's side: not at the end
+            lo_arr[at] = np.maximum(lo_arr[at], b.lower)
+            up_arr[at] = np.minimum(up_arr[at], b.upper)
         return (np.concatenate([lp, lz.T.ravel(), lu.T.ravel()]),
                 np.concatenate([up, uz.T.ravel(), uu.T.ravel()]))
 
