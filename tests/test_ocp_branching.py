@@ -111,6 +111,27 @@ def test_phases_linked_at_their_initial_points_share_a_free_start():
     assert sol.objective == pytest.approx(4 / 3, rel=1e-9)
 
 
+# -- two branches from x = 0 that must end at the same free time T: to x = 1 and to x = 3 with ẋ = u,
+# -- cost ∫ u² of both plus T. Straight lines cost 1/T + 9/T; the best T is √10, the cost 2√10.
+def test_branches_linked_at_their_final_points_end_at_the_same_free_time():
+    mp = MultiPhaseProblem()
+    near = mp.phase("near", line_model(), intervals=3)
+    far = mp.phase("far", line_model(), intervals=3)
+    near.span(0.0, near.variable("T", guess=2.0, lower=0.1, upper=10.0))
+    far.span(0.0, far.variable("T", guess=5.0, lower=0.1, upper=10.0))
+    for phase, target in ((near, 1.0), (far, 3.0)):
+        phase.initial_state({"x": 0.0})
+        phase.final("x", equals=target)
+    mp.link(near, far, at=("final", "final"), names=["t"])
+    near.minimize(integral=near["u"] ** 2, terminal="t")
+    far.minimize(integral=far["u"] ** 2)
+    sol = mp.build().solve()
+    assert sol.success, sol.message
+    assert sol.variables["near.T"] == pytest.approx(math.sqrt(10), rel=1e-9)
+    assert sol.variables["far.T"] == pytest.approx(math.sqrt(10), rel=1e-9)
+    assert sol.objective == pytest.approx(2 * math.sqrt(10), rel=1e-9)
+
+
 # -- a vertical throw, h = V0 t − g t²/2: it passes h = 15 at t = 1 going up and at t = 3 coming
 # -- down, and tops out (climb rate 0) at t = 2, h = 20.
 G, V0 = 10.0, 20.0
