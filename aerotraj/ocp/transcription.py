@@ -188,7 +188,13 @@ class CollocationSolver:
         rates = hk * m.f.map(d)(Xc[:, 1:], u_pts if k == 0 else u_pts[:, 1:], m.p)   # nonlinear part of the defects
         path_pts, integrand = pointwise.map(d + 1)(Xc, u_pts, s_pts, theta)
         quad = hk * ca.mtimes(integrand[:, 1:], ca.DM(sch.B))
-        self._path_cols = list(range(d + 1)) if tau[-1] < 1.0 else list(range(d))   # Radau: τ_d = next mesh point
+        # Path rows at every collocation point with the interval's own control. Radau's τ_d = 1 is a
+        # collocation point: its rows are the interval's own unless continuous controls make them the
+        # next interval's first rows (the same state and control), and the last interval's then stand
+        # for the final point's.
+        shared_end = tau[-1] == 1.0 and ctrl.continuous
+        self._path_cols = list(range(d)) if shared_end else list(range(d + 1))
+        self._final_path = tau[-1] < 1.0 or shared_end
         interval = ca.Function("interval", [Xc, uk, sk, hk, theta], [rates, quad, path_pts[:, self._path_cols]])
 
         self._boundary = {}
@@ -559,7 +565,10 @@ class CollocationSolver:
         return [b for b in self.problem.path_bounds if not self._is_variable_bound(b)]
 
     def _final_path_rows(self) -> np.ndarray:
-        """Which path constraints hold at the final point too (an event's side stops before it)."""
+        """The path constraints with a row at the final point: none where the last interval's rows stand for
+        it (Radau with continuous controls), else those that hold there too (an event's side stops before it)."""
+        if not self._final_path:
+            return np.zeros(0, dtype=int)
         return np.array([i for i, b in enumerate(self._path_constraints()) if b.final], dtype=int)
 
     def _variable_bounds(self, ncol):
