@@ -8,7 +8,10 @@ Problems (each stated once below as a :class:`Spec` and transcribed by every met
   ``aerotraj.ocp.MultiPhaseProblem`` and is reported "not available" without it;
 * a vertical rocket ascent in SI units, states of very different magnitudes
   (h ~ 1e5 m, v ~ 1e3 m/s, m ~ 1e4 kg, thrust ~ 1e5 N), unscaled by the user;
-* Van der Pol (min ∫ x1² + x2² + u² over 10 s, |u| ≤ 1).
+* Van der Pol (min ∫ x1² + x2² + u² over 10 s, |u| ≤ 1);
+* dymos's balanced field length (``problems/balanced_field.py``: five phases, two
+  branches from the engine failure ending at the same range; dymos publishes 2197 m),
+  aerotraj only.
 
 Each runs at the mesh that meets a 1e-6 relative local defect: ``refine(tol=1e-6)`` of
 aerotraj from 10 intervals picks it at the start of the run. The methods, interleaved
@@ -522,6 +525,32 @@ def run_goddard_three_phases(MultiPhaseProblem) -> dict:
             "objective": sol["coast"].final["h"], "ok": sol.success}
 
 
+# --------------------------------------------------------------------------- the balanced field
+def balanced_field_example():
+    """``problems/balanced_field.py`` as a module (it runs once on loading: its printout and figure discarded)."""
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "problems", "balanced_field.py")
+    spec = importlib.util.spec_from_file_location("balanced_field", path)
+    module = importlib.util.module_from_spec(spec)
+    argv, sys.argv = sys.argv, [path, "--out", tempfile.mkdtemp(prefix="balanced-field-")]
+    try:
+        with contextlib.redirect_stdout(io.StringIO()):
+            spec.loader.exec_module(module)
+    finally:
+        sys.argv = argv
+    return module
+
+
+def run_balanced_field(example) -> dict:
+    """The example's statement (20 intervals a phase): build, then solve from its simulated guess."""
+    tic = time.perf_counter()
+    solver = example.balanced_field().build(ipopt={"max_iter": 500})
+    built = time.perf_counter()
+    sol = solver.solve()
+    done = time.perf_counter()
+    return {"build": built - tic, "solve": done - built, "iterations": sol.iterations,
+            "objective": sol["rto"].final["r"], "ok": sol.success}
+
+
 # --------------------------------------------------------------------------- the run
 def installed(module: str) -> bool:
     return importlib.util.find_spec(module) is not None
@@ -576,11 +605,15 @@ def run_suite(argv=None) -> int:
     except ImportError:
         MultiPhaseProblem = None
     results = {(s.name, m): [] for s in specs for m in methods}
-    three = []
+    three, field = [], []
+    progress("loading problems/balanced_field.py (it solves once)")
+    field_example = balanced_field_example()
     for r in range(repeat):
         if MultiPhaseProblem is not None:
             progress(f"round {r + 1}/{repeat}: Goddard in three phases: aerotraj")
             three.append(run_goddard_three_phases(MultiPhaseProblem))
+        progress(f"round {r + 1}/{repeat}: balanced field length: aerotraj")
+        field.append(run_balanced_field(field_example))
         for spec in specs:
             for label, fn in methods.items():
                 progress(f"round {r + 1}/{repeat}: {spec.name}: {label}")
@@ -651,6 +684,16 @@ def run_suite(argv=None) -> int:
               f"phases: NOT MEASURED")
     else:
         print("not available (aerotraj.ocp.MultiPhaseProblem is not on this branch)")
+    total = median(field, "build") + median(field, "solve")
+    dymos_field = field_example.DYMOS_FIELD
+    print(f"\nBalanced field length (five phases, two branches; 20 intervals a phase): build "
+          f"{median(field, 'build'):.4f} s, solve {median(field, 'solve'):.4f} s, total {total:.4f} s, "
+          f"{field[-1]['iterations']} iterations, {field[-1]['objective']:.1f} m against dymos's {dymos_field:.0f} m "
+          f"({field[-1]['objective'] / dymos_field - 1:+.2%}){'' if all(r['ok'] for r in field) else ' (FAILED)'}. "
+          f"The baselines are not transcribed: NOT MEASURED")
+    targets.append(("balanced field length within 1 % of dymos's 2197 m", f"{field[-1]['objective'] / dymos_field - 1:+.2%}",
+                    "MET" if all(r["ok"] for r in field) and abs(field[-1]["objective"] / dymos_field - 1) <= 0.01
+                    else "NOT MET"))
     print("\nTargets")
     for what, figure, verdict in targets:
         print(f"  {what:<70} {figure:>8}  {verdict}")

@@ -68,7 +68,7 @@ def test_a_balanced_stop_branches_from_one_point_and_its_branches_end_alike():
     assert sol["go"].final["v"] == pytest.approx(VR, rel=1e-9)
     assert sol["stop"].final["t"] == pytest.approx(V1_EXACT / A + V1_EXACT / D, rel=1e-8)
     # a branched flight is no single trajectory; each branch is
-    with pytest.raises(ValueError, match="branches after phase 'roll'"):
+    with pytest.raises(ValueError, match=r"phase 'go' starts from the final point of 'roll'.*path\('roll', 'go'\)"):
         _ = sol.trajectory
     branch = sol.path("roll", "go")
     assert branch["x"][-1] == pytest.approx(FIELD_EXACT, rel=1e-8) and np.all(np.diff(branch["t"]) > 0)

@@ -521,16 +521,20 @@ class MultiPhaseSolution:
         Raises
         ------
         ValueError
-            If the flight branches (two phases continue from one): join one branch with :meth:`path`.
+            If the flight branches (a phase starts elsewhere than where the one before it ends): join
+            one branch with :meth:`path`.
         """
-        problem = self.solver.problem
-        sources = [problem.source(n) for n in list(self.phases)[1:]]
-        branched = {s[0] for s in sources if s is not None and sum(t == s for t in sources) > 1}
-        if branched:
-            branches = [n for n in self.phases if (problem.source(n) or ("",))[0] in branched]
-            raise ValueError(f"the flight branches after phase {sorted(branched)[0]!r} (into {', '.join(branches)}): "
-                             f"join one branch with path(...), e.g. path({list(self.phases)[0]!r}, "
-                             f"{branches[0]!r})")
+        problem, names = self.solver.problem, list(self.phases)
+        for before, name in zip(names, names[1:]):
+            source = problem.source(name)
+            if source is not None and source != (before, "final"):
+                branch = [name]
+                while (problem.source(branch[0]) or (None, ""))[1] == "final" \
+                        and problem.source(branch[0])[0] not in branch:
+                    branch.insert(0, problem.source(branch[0])[0])
+                raise ValueError(f"the flight branches: phase {name!r} starts from the {source[1]} point of "
+                                 f"{source[0]!r}, not from the end of {before!r}; join one branch with path(), "
+                                 f"e.g. path({', '.join(map(repr, branch))})")
         return self.path(*self.phases)
 
     def path(self, *names: str) -> Trajectory:
