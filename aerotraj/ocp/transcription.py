@@ -323,6 +323,11 @@ class CollocationSolver:
         npc = len(self._path_cols)
         lbg = [np.tile(np.concatenate([np.zeros(per), np.tile(path_lb, npc)]), N)]
         ubg = [np.tile(np.concatenate([np.zeros(per), np.tile(path_ub, npc)]), N)]
+        # an event's side holds before the final point: the last interval's rows at τ = 1 (Radau) are that point
+        before = [i for i, b in enumerate(self._path_constraints()) if not b.final]
+        ends = [j for j, c in enumerate(self._path_cols) if prob.scheme.tau[c] == 1.0]
+        rows = [(N - 1) * (per + len(path_lb) * npc) + per + j * len(path_lb) + i for j in ends for i in before]
+        lbg[0][rows], ubg[0][rows] = -np.inf, np.inf
 
         # boundary points: v = [state; control; decisions] (the first and the last control point are
         # the controls at the start and the end of the span: a degree-0 control's own value, or the
@@ -584,7 +589,9 @@ class CollocationSolver:
                 continue
             kind, i = self._plain(b.expr)
             lo_arr, up_arr = {"state": (lz, uz), "control": (lu, uu), "decision": (lp, up)}[kind]
-            at = i if b.final or kind == "decision" else (i, slice(0, -1))   # an event's side: not at the end
+            # an event's side: not at the final point (nor at the last interval's τ = 1, Radau's copy of it)
+            at = i if b.final or kind == "decision" else \
+                (i, self.points(0.0, 1.0) < 1.0) if kind == "state" else (i, slice(0, -1))
             lo_arr[at] = np.maximum(lo_arr[at], b.lower)
             up_arr[at] = np.minimum(up_arr[at], b.upper)
         return (np.concatenate([lp, lz.T.ravel(), lu.T.ravel()]),
