@@ -203,8 +203,9 @@ class MultiPhaseProblem:
         ----------
         name : str
             Phase name (an identifier): ``solution[name]``, ``guess={name: ...}``.
-            Add the phases in the order of the flight: the default guess of a phase
-            starts where the one added before it ends.
+            Add the phases in the order of the flight (a branch after the phase it
+            leaves from): the default guess of a phase starts at the point it is
+            linked from, or where the one added before it ends.
         model : Model
             Its dynamics (phases may have different models).
         **options

@@ -277,7 +277,7 @@ class MultiPhaseSolver:
         return parameter_values(parameters, self._declared)
 
     def _guess(self, guess, p) -> np.ndarray:
-        """The NLP starting point: each phase's guess, or a simulation from the previous phase's end."""
+        """The NLP starting point: each phase's guess, or a simulation from the point it is linked from."""
         guess = dict(guess or {})
         unknown = [k for k in guess if k not in self.phases and k not in self.problem.variables]
         if unknown:
@@ -332,7 +332,7 @@ class MultiPhaseSolver:
         missing = [n for n, v in zip(m.state_names, x0) if not np.isfinite(v) and n not in given]
         if missing:
             raise ProblemError(f"phase {pname!r}: no guess of state {missing[0]!r} (neither an initial condition "
-                               f"nor a state of the phase before); pass guess={{{pname!r}: {{{missing[0]!r}: ...}}}}")
+                               f"nor a state of the phase it starts from); pass guess={{{pname!r}: {{{missing[0]!r}: ...}}}}")
         x0 = np.array([float(given[n]) if n in given and not callable(given[n]) else v
                        for n, v in zip(m.state_names, x0)])
         # the controls the phase's own guess rule gives (the states held at the start meanwhile), held constant
@@ -406,9 +406,9 @@ class MultiPhaseSolver:
             By phase name, each phase's guess as for a single phase
             (:func:`aerotraj.ocp.guess.initial_guess`: a mapping, a Trajectory, a
             Solution), and shared decision guesses by name. A phase without a guess (or
-            with a mapping that leaves states out) is simulated from the previous
-            phase's guessed end (after the links' jumps), with its own initial
-            conditions. ``None``: the previous solution if ``warm``, else all simulated.
+            with a mapping that leaves states out) is simulated from the guessed point
+            it is linked from (:meth:`~aerotraj.ocp.multiphase.MultiPhaseProblem.source`; else the previous
+            phase's end), after the links' jumps, with its own initial conditions. ``None``: the previous solution if ``warm``, else all simulated.
         warm : bool
             Start from the previous solution's primal-dual point when ``guess`` is None.
 
