@@ -407,8 +407,10 @@ class MultiPhaseSolver:
             (:func:`aerotraj.ocp.guess.initial_guess`: a mapping, a Trajectory, a
             Solution), and shared decision guesses by name. A phase without a guess (or
             with a mapping that leaves states out) is simulated from the guessed point
-            it is linked from (:meth:`~aerotraj.ocp.multiphase.MultiPhaseProblem.source`; else the previous
-            phase's end), after the links' jumps, with its own initial conditions. ``None``: the previous solution if ``warm``, else all simulated.
+            it is linked from (:meth:`~aerotraj.ocp.multiphase.MultiPhaseProblem.source`;
+            else the previous phase's end), after the links' jumps, with its own
+            initial conditions. ``None``: the previous solution if ``warm``, else all
+            simulated.
         warm : bool
             Start from the previous solution's primal-dual point when ``guess`` is None.
 
