@@ -17,6 +17,8 @@ A trajectory question about any :class:`~aerotraj.model.Model` is stated with sy
   or bounded; states not mentioned are free;
 * **path bounds** on states, controls and any expression
   (:meth:`~OptimalControlProblem.bound`);
+* an **event** ending a free span where an expression first reaches a value
+  (:meth:`~OptimalControlProblem.end_when`: ``h = 35 ft``, ``V = V1``);
 * an **objective** with terminal and integral terms
   (:meth:`~OptimalControlProblem.minimize`, :meth:`~OptimalControlProblem.maximize`);
 * the **control parametrisation** (``control_degree``, ``continuous_controls``):
