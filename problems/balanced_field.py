@@ -196,10 +196,13 @@ print(f"CVODES re-simulation of every phase: largest state difference {worst:.1e
 # %%
 # Plot: the two branches
 # ----------------------
+# ``sol.path`` joins the phases of one branch into one trajectory (a flight that
+# branches has no single ``sol.trajectory``).
+rejected = sol.path("roll", "rto")
+continued = sol.path("roll", "v1_to_vr", "rotate", "climb")
 fig, axes = plt.subplots(2, 1, sharex=True, figsize=(6, 6))
-for name in sol.phases:
-    traj = sol[name].trajectory
-    axes[0].plot(traj["r"], traj["v"], label=name)
+axes[0].plot(rejected["r"], rejected["v"], label="rejected takeoff")
+axes[0].plot(continued["r"], continued["v"], label="continued takeoff")
 axes[0].axvline(field, color="k", lw=0.8, ls=":")
 axes[0].set_ylabel("airspeed [m/s]")
 axes[0].legend()

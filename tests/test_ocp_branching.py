@@ -171,6 +171,10 @@ def test_bad_events_and_end_point_links_name_the_fix():
     ocp = throw()
     with pytest.raises(ProblemError, match="direction must be 'rising'"):
         ocp.end_when("h", 15.0, direction="up")
+    with pytest.raises(ProblemError, match="event value is NaN"):
+        ocp.end_when("h", math.nan, direction="rising")
+    with pytest.raises(ProblemError, match="may depend only on parameters and decision variables"):
+        ocp.end_when("h", ocp["v"], direction="rising")
     fixed = OptimalControlProblem(throw().model, intervals=2)
     fixed.span(0.0, 2.0)
     fixed.end_when("h", 15.0, direction="rising")
