@@ -79,8 +79,8 @@ def test_a_balanced_stop_branches_from_one_point_and_its_branches_end_alike():
 def test_the_default_guess_of_a_branch_starts_at_its_source_not_at_the_phase_added_before():
     solver = balanced_stop().build()
     w = solver._guess(None, solver.parameter_vector(None))
-    _, Z_roll, _ = solver.phases["roll"].unpack(w[solver._wmap["roll"]])
-    _, Z_go, _ = solver.phases["go"].unpack(w[solver._wmap["go"]])
+    _, Z_roll, _ = solver.phases["roll"].unpack(w[solver.variable_map["roll"]])
+    _, Z_go, _ = solver.phases["go"].unpack(w[solver.variable_map["go"]])
     # "go" was added after "stop" but is linked from "roll": its guess starts at the roll's guessed end
     assert Z_go[:, 0] == pytest.approx(Z_roll[:, -1])
 

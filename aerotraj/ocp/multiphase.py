@@ -72,8 +72,8 @@ class Link:
     before, after : str
         Phase names.
     jump : dict
-        ``point_after = point_before + jump`` per name (numbers or SX of shared variables
-        and parameters).
+        ``point_after = point_before + jump`` per name: numbers, SX of shared variables
+        and parameters, or callables ``jump(point_before) -> SX`` of the point before.
     expr : callable or None
         ``expr(point_before, point_after) -> SX``: a general link ``lower <= expr <= upper``
         instead of the continuity of the shared names.
@@ -269,10 +269,15 @@ class MultiPhaseProblem:
         names : sequence of str, optional
             The names made continuous (states, the independent variable, controls):
             default every state and independent variable both points have.
-        jump : mapping of name to float or SX, optional
+        jump : mapping of name to float, SX or callable, optional
             ``point_after = point_before + jump`` for these names (a dropped mass:
             ``{"m": -dm}``); the others are continuous. Values may use shared variables
-            and parameters.
+            and parameters, or be callables ``jump(point_before) -> SX`` of the point
+            before (the dict ``expr`` receives): the jump of an air-relative velocity
+            where the wind changes, ``{"u": lambda end: -dW * ca.cos(end["theta"])}``.
+            Continuity carries each state's value across: where the phases' models
+            differ in what a state means (air-relative velocities under different
+            winds) state the jump.
         expr : callable, optional
             ``expr(point_before, point_after) -> SX`` of the two points (dicts of the
             phases' states, controls and independent variable by name, and shared
