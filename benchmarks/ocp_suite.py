@@ -686,14 +686,14 @@ def run_suite(argv=None) -> int:
         print("not available (aerotraj.ocp.MultiPhaseProblem is not on this branch)")
     total = median(field, "build") + median(field, "solve")
     dymos_field = field_example.DYMOS_FIELD
+    off = field[-1]["objective"] / dymos_field - 1
+    solved = all(r["ok"] for r in field)
     print(f"\nBalanced field length (five phases, two branches; 20 intervals a phase): build "
           f"{median(field, 'build'):.4f} s, solve {median(field, 'solve'):.4f} s, total {total:.4f} s, "
           f"{field[-1]['iterations']} iterations, {field[-1]['objective']:.1f} m against dymos's {dymos_field:.0f} m "
-          f"({field[-1]['objective'] / dymos_field - 1:+.2%}){'' if all(r['ok'] for r in field) else ' (FAILED)'}. "
-          f"The baselines are not transcribed: NOT MEASURED")
-    targets.append(("balanced field length within 1 % of dymos's 2197 m", f"{field[-1]['objective'] / dymos_field - 1:+.2%}",
-                    "MET" if all(r["ok"] for r in field) and abs(field[-1]["objective"] / dymos_field - 1) <= 0.01
-                    else "NOT MET"))
+          f"({off:+.2%}){'' if solved else ' (FAILED)'}. The baselines are not transcribed: NOT MEASURED")
+    targets.append(("balanced field length within 1 % of dymos's 2197 m", f"{off:+.2%}",
+                    "MET" if solved and abs(off) <= 0.01 else "NOT MET"))
     print("\nTargets")
     for what, figure, verdict in targets:
         print(f"  {what:<70} {figure:>8}  {verdict}")
