@@ -326,7 +326,7 @@ class MultiPhaseSolver:
         return w
 
     def _guess_source(self, pname: str, guessed: dict) -> tuple | None:
-        """``(phase, end)`` whose guessed point a phase's guess starts from: its link's source, else the phase before."""
+        """``(phase, end)`` whose guessed point a phase's guess starts from: its source, else the phase before."""
         source = self.problem.source(pname)
         if source is not None and source[0] in guessed:
             return source
@@ -357,7 +357,8 @@ class MultiPhaseSolver:
         missing = [n for n, v in zip(m.state_names, x0) if not np.isfinite(v) and n not in given]
         if missing:
             raise ProblemError(f"phase {pname!r}: no guess of state {missing[0]!r} (neither an initial condition "
-                               f"nor a state of the phase it starts from); pass guess={{{pname!r}: {{{missing[0]!r}: ...}}}}")
+                               f"nor a state of the phase it starts from); pass "
+                               f"guess={{{pname!r}: {{{missing[0]!r}: ...}}}}")
         x0 = np.array([float(given[n]) if n in given and not callable(given[n]) else v
                        for n, v in zip(m.state_names, x0)])
         # the controls the phase's own guess rule gives (the states held at the start meanwhile), held constant
