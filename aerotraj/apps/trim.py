@@ -3,11 +3,15 @@
 ``aerotraj trim AIRCRAFT [--speed V] [--altitude H] [--gamma DEG | --bank DEG |
 --turn-rate DEG/S | --load-factor N | --beta DEG] [--atmosphere] [--json] [--out DIR] [--quiet]``
 
-AIRCRAFT is a data file (format: ``shared/data/aircraft/README.md``) or a built-in name
-(``navion``). Speeds and altitudes are in the file's units (ft/s and ft for an English
-file, m/s and m for SI), angles in degrees. Without a condition the airplane is trimmed
-in level flight at the file's reference speed and altitude with its constant density;
-``--atmosphere`` takes the density from the US Standard Atmosphere 1976 at the altitude.
+AIRCRAFT is a data file (format: ``shared/data/aircraft/README.md``), a built-in name
+(``navion``) or an aircraft from JSBSim (``jsbsim:c172p``, a JSBSim ``.xml`` file or its
+folder: :mod:`aerotraj.apps._aircraft`). Speeds and altitudes are in the file's units
+(ft/s and ft for an English file, m/s and m for SI; a JSBSim aircraft is English), angles
+in degrees. Without a condition the airplane is trimmed in level flight at the file's
+reference speed and altitude with its constant density; ``--atmosphere`` takes the
+density from the US Standard Atmosphere 1976 at the altitude. A JSBSim aircraft has no
+reference flight (``--speed`` is required, ``--altitude`` defaults to 0) and always flies
+in the atmosphere (its aerodynamics read the Mach number).
 
 ``--speeds VMIN VMAX`` trims a level (or climbing, with ``--gamma``) sweep over a speed
 range instead, each point warm-started from its neighbour, and prints the table of α,
@@ -27,11 +31,10 @@ from pathlib import Path
 
 import numpy as np
 
-from ..aero.aircraft_data import load_aircraft
-from ..models.aircraft import aircraft_model
 from ..plotting import save_figure, trim_sweep_figure
 from ..trim import Climb, Level, Sideslip, TrimPoint, Turn, trim, trim_sweep
 from ..trim.messages import FAILED_ADVICE
+from ._aircraft import AIRCRAFT_HELP, load_aircraft_argument
 from ._common import (UsageError, add_output_arguments, count, finite_float, format_table, make_main,
                       open_output, positive_float, progress_bar, publish, reports_errors)
 
@@ -46,6 +49,11 @@ CONSOLE_ADVICE = ("try a condition nearer the file's reference flight (--speed, 
 SPEED_OF_LIGHT = 299_792_458.0
 #: Cap of ``--points`` in a sweep (10 000 points take ~15 s and ~40 MB of JSON).
 MAX_SWEEP_POINTS = 10_000
+#: Report rows of the outputs a model may have (label, output, format): a data file's model
+#: has the coefficients and the load factor, a JSBSim import its lift, drag and Mach number.
+OPTIONAL_ROWS = (("load factor n", "n", "{:.5f}"), ("lift coefficient CL", "CL", "{:.5f}"),
+                 ("drag coefficient CD", "CD", "{:.5f}"), ("lift L", "lift", "{:.2f}"),
+                 ("drag D", "drag", "{:.2f}"), ("Mach number", "mach", "{:.4f}"), ("density rho", "rho", "{:.6g}"))
 
 
 # ------------------------------------------------------------------------------------------
@@ -63,17 +71,16 @@ def add_aircraft_arguments(parser: argparse.ArgumentParser, *, aircraft_default:
         Makes AIRCRAFT optional with this default (the problem script).
     """
     if aircraft_default is None:
-        parser.add_argument("aircraft", metavar="AIRCRAFT",
-                            help="aircraft data file (JSON) or built-in name, e.g. navion")
+        parser.add_argument("aircraft", metavar="AIRCRAFT", help=AIRCRAFT_HELP)
     else:
         parser.add_argument("aircraft", metavar="AIRCRAFT", nargs="?", default=aircraft_default,
-                            help=f"aircraft data file (JSON) or built-in name (default {aircraft_default})")
+                            help=f"{AIRCRAFT_HELP} (default {aircraft_default})")
     parser.add_argument("--speed", type=positive_float, metavar="V",
                         help="airspeed in the file's units: ft/s (English) or m/s (SI); default: "
-                             "the file's reference speed")
+                             "the file's reference speed (required for a JSBSim aircraft)")
     parser.add_argument("--altitude", type=finite_float, metavar="H",
                         help="geometric altitude in ft (English) or m (SI); default: the file's "
-                             "reference altitude")
+                             "reference altitude (0 for a JSBSim aircraft)")
     parser.add_argument("--atmosphere", action="store_true",
                         help="density from the US Standard Atmosphere 1976 at the altitude "
                              "(default: the file's constant reference density)")
@@ -91,23 +98,14 @@ def add_aircraft_arguments(parser: argparse.ArgumentParser, *, aircraft_default:
 
 
 def aircraft_from_args(args: argparse.Namespace):
-    """``(data, model)``: the data file and its 12-state model with the chosen density.
+    """``(data, model)``: the aircraft (data file or JSBSim import) and its 12-state model.
 
     Parameters
     ----------
     args : argparse.Namespace
         The parsed options.
     """
-    try:
-        data = load_aircraft(args.aircraft)
-    except FileNotFoundError as err:
-        raise UsageError(f"AIRCRAFT {args.aircraft!r}: {err}") from None
-    except UnicodeDecodeError as err:
-        raise UsageError(f"AIRCRAFT {args.aircraft!r}: not UTF-8 text (byte {err.start}: {err.reason}); give "
-                         f"a JSON aircraft data file") from None
-    except IsADirectoryError:
-        raise UsageError(f"AIRCRAFT {args.aircraft!r} is a directory; give a JSON aircraft data file") from None
-    return data, aircraft_model(data, density="atmosphere" if args.atmosphere else "constant")
+    return load_aircraft_argument(args.aircraft, density="atmosphere" if args.atmosphere else "constant")
 
 
 def condition_from_args(args: argparse.Namespace, data, *, speed: float | None = None):
@@ -117,17 +115,21 @@ def condition_from_args(args: argparse.Namespace, data, *, speed: float | None =
     ----------
     args : argparse.Namespace
         The parsed options.
-    data : AircraftData
-        The aircraft (its reference speed and altitude are the defaults).
+    data : AircraftData or ImportedAircraft
+        The aircraft (its reference speed and altitude are the defaults; without them
+        ``--speed`` is required and the altitude is 0).
     speed : float, optional
         Airspeed instead of ``--speed`` (one point of a sweep).
     """
     V = speed if speed is not None else (args.speed if args.speed is not None else data.V)
+    if V is None:
+        raise UsageError(f"--speed: {data.name} has no reference speed (an aircraft imported from JSBSim); "
+                         f"give --speed V in ft/s")
     light = SPEED_OF_LIGHT / (0.3048 if data.units == "english" else 1.0)
     if V >= light:
         raise UsageError(f"--speed {V:g}: faster than light ({light:.4g} {'ft/s' if data.units == 'english' else 'm/s'}"
                          f"); the rigid-body equations (7.2.20) are Newtonian: give a smaller speed")
-    h = args.altitude if args.altitude is not None else data.h
+    h = args.altitude if args.altitude is not None else (data.h if data.h is not None else 0.0)
     turn = {k: getattr(args, k) for k in ("bank", "turn_rate", "load_factor") if getattr(args, k) is not None}
     chosen = [f"--{k.replace('_', '-')}" for k in turn] + [f"--{k}" for k in ("gamma", "beta")
                                                             if getattr(args, k) is not None]
@@ -232,12 +234,9 @@ def _rows(point: TrimPoint, data) -> list[tuple[str, str, str]]:
             ("elevator de", deg(point["de"]), "deg", "{:.4f}"),
             ("aileron da", deg(point["da"]), "deg", "{:.4f}"),
             ("rudder dr", deg(point["dr"]), "deg", "{:.4f}"),
-            ("thrust T", point["T"], force, "{:.2f}"),
-            ("load factor n", point["n"], "", "{:.5f}"),
-            ("lift coefficient CL", point["CL"], "", "{:.5f}"),
-            ("drag coefficient CD", point["CD"], "", "{:.5f}")]
-    if "rho" in point.outputs:
-        spec.append(("density rho", point["rho"], point.model.var("rho").unit, "{:.6g}"))
+            ("thrust T", point["T"], force, "{:.2f}")]
+    spec += [(label, point[name], point.model.var(name).unit, fmt) for label, name, fmt in OPTIONAL_ROWS
+             if name in point.outputs]
     return [(label, _number(fmt, value), unit) for label, value, unit, fmt in spec]
 
 
@@ -283,18 +282,19 @@ def _run_sweep(args, data, model, out) -> int:
 
 def _sweep_report(sweep, data, model) -> str:
     speed, force = model.var("u").unit, model.var("T").unit
+    lift = "CL" if "CL" in model.output_names else "lift"
     rows = []
     for pt in sweep:
         V = pt.condition.V
         if pt.success:
             rows.append((f"{V:.1f}", _number("{:.3f}", math.degrees(pt["alpha"])),
                          _number("{:.3f}", math.degrees(pt["theta"])), _number("{:.3f}", math.degrees(pt["de"])),
-                         f"{pt['T']:.1f}", f"{pt['CL']:.4f}", ""))
+                         f"{pt['T']:.1f}", f"{pt[lift]:.4f}" if lift == "CL" else f"{pt[lift]:.1f}", ""))
         else:
             rows.append((f"{V:.1f}", "-", "-", "-", "-", "-", f"no trim ({', '.join(pt.limiting) or pt.status})"))
     first = sweep[0].condition
     what = "level flight" if isinstance(first, Level) else f"climb at gamma = {math.degrees(first.gamma):g}°"
-    table = format_table((f"V [{speed}]", "alpha [deg]", "theta [deg]", "de [deg]", f"T [{force}]", "CL", "note"), rows)
+    table = format_table((f"V [{speed}]", "alpha [deg]", "theta [deg]", "de [deg]", f"T [{force}]", "CL" if lift == "CL" else f"lift [{force}]", "note"), rows)
     lines = [f"{data.name}: trim sweep, {what}, h = {first.h:g} {model.var('x_f').unit}", table]
     failed = [pt for pt in sweep if not pt.success]
     for reason in dict.fromkeys(pt.message.split(" within the limits: ", 1)[-1] for pt in failed):
