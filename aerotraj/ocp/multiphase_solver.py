@@ -39,12 +39,12 @@ GUESS_STEPS = 5000
 
 
 def _point(solver: PhaseTranscription, side: str, x: ca.SX, u: ca.SX, theta: ca.SX) -> dict:
-    """The states, controls and independent variable of a phase at its start or end, by name."""
+    """The states, controls and independent variable of a phase at its ``"initial"`` or ``"final"`` point."""
     m = solver.problem.model
     s0, sf = solver.span_function(theta)
     point = {n: x[i] for i, n in enumerate(m.state_names)}
     point.update({n: u[j] for j, n in enumerate(m.control_names)})
-    point[m.independent.name] = s0 if side == "start" else sf
+    point[m.independent.name] = s0 if side == "initial" else sf
     return point
 
 
@@ -182,10 +182,10 @@ class MultiPhaseSolver:
         return ca.vertcat(*syms) if syms else ca.SX(0, 1)
 
     def _end_indices(self, pname: str, side: str) -> np.ndarray:
-        """Global indices of a phase's states and controls at its first or last point."""
+        """Global indices of a phase's states and controls at its ``"initial"`` or ``"final"`` point."""
         ps = self.phases[pname]
         n_dec, nx, ncol, nu, ncu = ps.shape
-        col, ucol = (0, 0) if side == "start" else (ncol - 1, ncu - 1)
+        col, ucol = (0, 0) if side == "initial" else (ncol - 1, ncu - 1)
         local = np.concatenate([n_dec + col * nx + np.arange(nx), n_dec + nx * ncol + ucol * nu + np.arange(nu)])
         return self.variable_map[pname][local.astype(int)]
 
@@ -199,16 +199,12 @@ class MultiPhaseSolver:
             a, b = self.phases[link.before], self.phases[link.after]
             xa, ua = ca.SX.sym("xa", a.problem.model.nx), ca.SX.sym("ua", a.problem.model.nu)
             xb, ub = ca.SX.sym("xb", b.problem.model.nx), ca.SX.sym("ub", b.problem.model.nu)
-            end = _point(a, "end", xa, ua, self._theta(link.before, P))
-            start = _point(b, "start", xb, ub, self._theta(link.after, P))
+            end = _point(a, link.at[0], xa, ua, self._theta(link.before, P))
+            start = _point(b, link.at[1], xb, ub, self._theta(link.after, P))
+            what = f"from {link.before!r} to {link.after!r}" + \
+                ("" if link.at == ("final", "initial") else f" ({link.at[0]} to {link.at[1]})")
             if link.expr is None:
-                a_names = (*a.problem.model.state_names, a.problem.model.independent.name)
-                b_names = (*b.problem.model.state_names, b.problem.model.independent.name)
-                names = [n for n in b_names if n in a_names]
-                unknown = [n for n in link.jump if n not in names]
-                if unknown:
-                    raise ProblemError(_unknown(f"name linked from {link.before!r} to {link.after!r}", unknown[0],
-                                                names))
+                names = self._linked_names(link, end, start, what)
                 exprs, kept = [], []
                 for n in names:
                     jump = _jump_value(link, n, end)
@@ -223,8 +219,8 @@ class MultiPhaseSolver:
                 try:
                     e = link.expr(dict(end), dict(start))
                 except (KeyError, TypeError) as err:
-                    raise ProblemError(f"the expression of link {link.before!r} → {link.after!r} failed: {err!r}; "
-                                       f"the points have {', '.join(end)} (end) and {', '.join(start)} (start)") \
+                    raise ProblemError(f"the expression of the link {what} failed: {err!r}; the points have "
+                                       f"{', '.join(end)} ({link.before}) and {', '.join(start)} ({link.after})") \
                         from None
                 e = e if isinstance(e, ca.SX) else ca.SX(e)
                 exprs = [] if ca.simplify(e).is_zero() else [e]        # identically zero: constrains nothing
@@ -245,11 +241,29 @@ class MultiPhaseSolver:
                                    f"the end point as a callable, jump={{name: lambda end: ...}} (end holds "
                                    f"{', '.join(end)}), and share variables with MultiPhaseProblem.variable()")
             fn = ca.Function(f"link_{link.before}_{link.after}", [v, P, ca.SX.sym("c", 0)], [g, ca.SX(0)])
-            index = np.concatenate([self._end_indices(link.before, "end"), self._end_indices(link.after, "start"),
-                                    np.arange(n_dec)]).astype(int)
+            index = np.concatenate([self._end_indices(link.before, link.at[0]),
+                                    self._end_indices(link.after, link.at[1]), np.arange(n_dec)]).astype(int)
             blocks.append(Block(fn, index[:, None], np.zeros((0, 1))))
             rows.append((lo, hi, scale, link, link_names))
         return blocks, rows
+
+    def _linked_names(self, link, point_a: dict, point_b: dict, what: str) -> list:
+        """The names a continuity link joins: ``link.names``, or every state and independent variable both have."""
+        if link.names is not None:
+            missing = [n for n in link.names if n not in point_a or n not in point_b]
+            if missing:
+                common = [n for n in point_b if n in point_a]
+                raise ProblemError(f"link {what}: names= has {missing[0]!r}, which is not a state, control or "
+                                   f"independent variable of both phases; they share: {', '.join(common)}")
+            names = list(link.names)
+        else:
+            models = (self.phases[link.before].problem.model, self.phases[link.after].problem.model)
+            a_names, b_names = ((*m.state_names, m.independent.name) for m in models)
+            names = [n for n in b_names if n in a_names]
+        unknown = [n for n in link.jump if n not in names]
+        if unknown:
+            raise ProblemError(_unknown(f"name linked {what}", unknown[0], names))
+        return names
 
     def _parameter_substitution(self, P: ca.SX):
         """Every phase's parameter symbols and their entries of the global parameter vector ``P``."""
@@ -287,7 +301,7 @@ class MultiPhaseSolver:
         return parameter_values(parameters, self._declared)
 
     def _guess(self, guess, p) -> np.ndarray:
-        """The NLP starting point: each phase's guess, or a simulation from the previous phase's end."""
+        """The NLP starting point: each phase's guess, or a simulation from the point it is linked from."""
         guess = dict(guess or {})
         unknown = [k for k in guess if k not in self.phases and k not in self.problem.variables]
         if unknown:
@@ -296,35 +310,44 @@ class MultiPhaseSolver:
                                f"{', '.join(self.problem.variables) or '(none)'}")
         shared = {n: float(guess.get(n, d.guess)) for n, d in self.problem.variables.items()}
         w = np.zeros(self.n_variables)
-        previous = None
+        guessed: dict = {}
         for pname, ps in self.phases.items():
             mine = guess.get(pname)
             p_local = p[self.parameter_map[pname]]
             if mine is None or isinstance(mine, Mapping):
                 mine = {**shared, **dict(mine or {})}
-                if previous is not None:
-                    mine = self._continued(pname, ps, mine, previous, p, shared)
+                source = self._guess_source(pname, guessed)
+                if source is not None:
+                    mine = self._continued(pname, ps, mine, source, guessed[source[0]], p, shared)
             x = initial_guess(ps, mine, p_local)
             w[self.variable_map[pname]] = x
-            previous = (pname, x)
+            guessed[pname] = x
         w[:len(shared)] = list(shared.values())
         return w
 
-    def _continued(self, pname, ps, given: dict, previous, p, shared: dict) -> dict:
-        """A phase's guess from the previous phase's guessed end (plus jumps), by simulation."""
+    def _guess_source(self, pname: str, guessed: dict) -> tuple | None:
+        """``(phase, end)`` whose guessed point a phase's guess starts from: its source, else the phase before."""
+        source = self.problem.source(pname)
+        if source is not None and source[0] in guessed:
+            return source
+        return (list(guessed)[-1], "final") if guessed else None
+
+    def _continued(self, pname, ps, given: dict, source: tuple, x_prev, p, shared: dict) -> dict:
+        """A phase's guess from its source phase's guessed end point (plus jumps), by simulation."""
         from ..simulate import simulate
 
         m = ps.problem.model
-        before, x_prev = previous
+        before, side = source
         prev = self.phases[before]
         p_local = p[self.parameter_map[pname]]
         decisions = np.array([float(given.get(n, d.guess)) for n, d in ps.problem.variables.items()])
         s0, sf = ps.span_values(decisions, p_local)
         dec_prev, Z_prev, _ = prev.unpack(x_prev)
-        point = dict(zip(prev.problem.model.state_names, Z_prev[:, -1]))
-        point[prev.problem.model.independent.name] = prev.span_values(dec_prev, p[self.parameter_map[before]])[1]
+        col, end = (0, 0) if side == "initial" else (-1, 1)
+        point = dict(zip(prev.problem.model.state_names, Z_prev[:, col]))
+        point[prev.problem.model.independent.name] = prev.span_values(dec_prev, p[self.parameter_map[before]])[end]
         for link in self.problem.links:
-            if link.before == before and link.after == pname:
+            if link.before == before and link.after == pname and link.continues and link.at[0] == side:
                 for n, jump in link.jump.items():
                     value = jump(dict(point)) if callable(jump) else self._shared_value(jump, shared, p)
                     point[n] = point.get(n, np.nan) + float(value)
@@ -334,7 +357,8 @@ class MultiPhaseSolver:
         missing = [n for n, v in zip(m.state_names, x0) if not np.isfinite(v) and n not in given]
         if missing:
             raise ProblemError(f"phase {pname!r}: no guess of state {missing[0]!r} (neither an initial condition "
-                               f"nor a state of the phase before); pass guess={{{pname!r}: {{{missing[0]!r}: ...}}}}")
+                               f"nor a state of the phase it starts from); pass "
+                               f"guess={{{pname!r}: {{{missing[0]!r}: ...}}}}")
         x0 = np.array([float(given[n]) if n in given and not callable(given[n]) else v
                        for n, v in zip(m.state_names, x0)])
         # the controls the phase's own guess rule gives (the states held at the start meanwhile), held constant
@@ -414,9 +438,10 @@ class MultiPhaseSolver:
             By phase name, each phase's guess as for a single phase
             (:func:`aerotraj.ocp.guess.initial_guess`: a mapping, a Trajectory, a
             Solution), and shared decision guesses by name. A phase without a guess (or
-            with a mapping that leaves states out) is simulated from the previous
-            phase's guessed end (after the links' jumps), with its own initial
-            conditions. ``None``: all simulated (never an earlier answer).
+            with a mapping that leaves states out) is simulated from the guessed point
+            it is linked from (:meth:`~aerotraj.ocp.multiphase.MultiPhaseProblem.source`;
+            else the previous phase's end), after the links' jumps, with its own
+            initial conditions. ``None``: all simulated (never an earlier answer).
         start : MultiPhaseSolution or mapping, optional
             The one way to warm-start: a previous solution of this solver starts Ipopt
             from its primal-dual point; a mapping, or a solution of another solver
@@ -528,17 +553,46 @@ class MultiPhaseSolution:
 
     @property
     def trajectory(self) -> Trajectory:
-        """The whole flight: the phases' trajectories joined along the first phase's independent variable.
+        """The whole flight: the phases' trajectories joined in order (:meth:`path` of every phase).
+
+        Raises
+        ------
+        ValueError
+            If the flight branches (a phase starts elsewhere than where the one before it ends): join
+            one branch with :meth:`path`.
+        """
+        problem, names = self.solver.problem, list(self.phases)
+        for before, name in zip(names, names[1:]):
+            source = problem.source(name)
+            if source is not None and source != (before, "final"):
+                branch = [name]
+                while (problem.source(branch[0]) or (None, ""))[1] == "final" \
+                        and problem.source(branch[0])[0] not in branch:
+                    branch.insert(0, problem.source(branch[0])[0])
+                raise ValueError(f"the flight branches: phase {name!r} starts from the {source[1]} point of "
+                                 f"{source[0]!r}, not from the end of {before!r}; join one branch with path(), "
+                                 f"e.g. path({', '.join(map(repr, branch))})")
+        return self.path(*self.phases)
+
+    def path(self, *names: str) -> Trajectory:
+        """Phases' trajectories joined along the first one's independent variable: one branch of the flight.
 
         A later phase in another independent variable (range, 7.3.37) has the first
         one as a state and is sampled along it. At a junction the later phase's first
         point is kept (after a jump, the value just after it). The signals are those
         every phase has.
+
+        Parameters
+        ----------
+        *names : str
+            Phase names, in the order of the flight (``path("roll", "rejected")``).
         """
-        trajs = [s.trajectory for s in self.phases.values()]
+        if not names:
+            raise ValueError(f"path() needs phase names, in the order of the flight; phases: {', '.join(self.phases)}")
+        trajs = [self[n].trajectory for n in names]
         indep = trajs[0].independent
         common = [n for n in trajs[0].names if n != indep and all(n in t for t in trajs)]
-        for name, t in zip(self.phases, trajs):
+        for name, t in zip(names, trajs):
             if indep not in t:
                 raise ValueError(f"phase {name!r} has no signal {indep!r} (the first phase's independent variable) "
                                  f"to join the phases by")
@@ -553,7 +607,7 @@ class MultiPhaseSolution:
                           units={n: first.units.get(n, "") for n in (indep, *common)},
                           descriptions={n: first.descriptions.get(n, "") for n in (indep, *common)},
                           meta={"solver": "ipopt (multi-phase direct collocation)", "status": self.status,
-                                "success": self.success, "phases": list(self.phases),
+                                "success": self.success, "phases": list(names),
                                 "objective": self.objective, "variables": self.variables})
 
     def __repr__(self) -> str:

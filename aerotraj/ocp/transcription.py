@@ -266,6 +266,11 @@ class PhaseTranscription:
         npc = len(self._path_cols)
         lbg = [np.tile(np.concatenate([np.zeros(per), np.tile(path_lb, npc)]), N)]
         ubg = [np.tile(np.concatenate([np.zeros(per), np.tile(path_ub, npc)]), N)]
+        # an event's side holds before the final point: the last interval's rows at τ = 1 (Radau) are that point
+        before = [i for i, b in enumerate(self._path_constraints()) if not b.final]
+        ends = [j for j, c in enumerate(self._path_cols) if prob.scheme.tau[c] == 1.0]
+        rows = [(N - 1) * (per + len(path_lb) * npc) + per + j * len(path_lb) + i for j in ends for i in before]
+        lbg[0][rows], ubg[0][rows] = -np.inf, np.inf
 
         # boundary points: v = [state; control; decisions] (the first and the last control point are
         # the controls at the start and the end of the span: a degree-0 control's own value, or the
@@ -277,10 +282,10 @@ class PhaseTranscription:
             lo, hi = [c_.lower for c_ in conds], [c_.upper for c_ in conds]
             objective = ca.SX(0)
             if side == "final":
-                if self._final_path:
-                    path_end, _ = pointwise(x, u, sf, th)
-                    rows.append(path_end)
-                    lo, hi = lo + path_lb, hi + path_ub
+                path_end, _ = pointwise(x, u, sf, th)
+                at_end = self._final_path_rows()
+                rows.append(path_end[at_end.tolist()] if at_end.size else ca.SX(0, 1))
+                lo, hi = lo + [path_lb[i] for i in at_end], hi + [path_ub[i] for i in at_end]
                 objective = sense * terminal(x, u, sf, th)
             g_side = ca.vertcat(*rows)
             if g_side.numel() == 0 and not ca.depends_on(objective, ca.vertcat(x, u, Pv)):
@@ -331,7 +336,7 @@ class PhaseTranscription:
             return {"state": 0, "control": nx, "decision": nx + nu}[kind[0]] + kind[1]
 
         groups = np.concatenate([np.tile(per, N), [group(j, c) for j, c in enumerate(conds)],
-                                 path if self._final_path else []]).astype(int)
+                                 path[self._final_path_rows()]]).astype(int)
         assert groups.size == self.n_constraints, (groups.size, self.n_constraints)
         return groups
 
@@ -545,6 +550,13 @@ class PhaseTranscription:
     def _path_constraints(self):
         return [b for b in self.problem.path_bounds if not self._is_variable_bound(b)]
 
+    def _final_path_rows(self) -> np.ndarray:
+        """The path constraints with a row at the final point: none where the last interval's rows stand for
+        it (Radau with continuous controls), else those that hold there too (an event's side stops before it)."""
+        if not self._final_path:
+            return np.zeros(0, dtype=int)
+        return np.array([i for i, b in enumerate(self._path_constraints()) if b.final], dtype=int)
+
     def _variable_bounds(self, ncol):
         prob = self.problem
         m = prob.model
@@ -558,8 +570,11 @@ class PhaseTranscription:
                 continue
             kind, i = self._plain(b.expr)
             lo_arr, up_arr = {"state": (lz, uz), "control": (lu, uu), "decision": (lp, up)}[kind]
-            lo_arr[i] = np.maximum(lo_arr[i], b.lower)
-            up_arr[i] = np.minimum(up_arr[i], b.upper)
+            # an event's side: not at the final point (nor at the last interval's τ = 1, Radau's copy of it)
+            at = i if b.final or kind == "decision" else \
+                (i, self.points(0.0, 1.0) < 1.0) if kind == "state" else (i, slice(0, -1))
+            lo_arr[at] = np.maximum(lo_arr[at], b.lower)
+            up_arr[at] = np.minimum(up_arr[at], b.upper)
         return (np.concatenate([lp, lz.T.ravel(), lu.T.ravel()]),
                 np.concatenate([up, uz.T.ravel(), uu.T.ravel()]))
 
