@@ -405,17 +405,18 @@ class Performance:
     ----------
     CD0, k : float or None
         Parabolic drag polar ``CD = CD0 + k CL²``; both None when the file has none.
-    T_max : float or None
-        Largest thrust control T at the reference density [lbf or N]; None: no
-        thrust-available data.
+    T_max : float, TabulatedCoefficient or None
+        Largest thrust control T at the reference density [lbf or N], or a table of the
+        largest thrust control over ``mach`` and/or ``h``; None: no thrust-available data.
     density_exponent : float
         Density lapse m of the thrust available, ``T <= T_max (ρ/ρ_ref)^m``
-        (:meth:`AircraftData.thrust_available`).
+        (:meth:`AircraftData.thrust_available`); 0 for a table over ``h``, which holds
+        the lapse itself.
     """
 
     CD0: float | None = None
     k: float | None = None
-    T_max: float | None = None
+    T_max: float | TabulatedCoefficient | None = None
     density_exponent: float = _PERF_SPEC["thrust_available"]["properties"]["density_exponent"]["default"]
 
     def drag_coefficient(self, CL):
@@ -626,6 +627,7 @@ class AircraftData:
         if not isinstance(self.performance, Performance):
             raise AircraftDataError(origin, "performance",
                                     f"expected a Performance, got {self.performance!r}")
+        _check_thrust_table(self.performance, origin)
         self._check_polar()
 
     def _check_polar(self):
@@ -668,25 +670,45 @@ class AircraftData:
         line = ca.Function("line", [alpha], [CL, ca.jacobian(CL, alpha), CD, ca.jacobian(CD, alpha)])
         return tuple(float(v) for v in line(0.0))
 
-    def thrust_available(self, rho):
-        """Largest thrust control ``T_max (ρ/ρ_ref)^m`` [lbf or N] at density ρ; inf without data.
+    def thrust_available(self, rho, flight: Mapping | None = None):
+        """Largest thrust control [lbf or N] at density ρ and the flight; inf without data.
 
-        ρ_ref is the file's ``reference.rho``, T_max and m are ``performance.thrust_available``;
-        the thrust force is then at most this times ``(V/V_ref)^speed_exponent``.
+        A number ``T_max`` gives ``T_max (ρ/ρ_ref)^m`` (ρ_ref the file's ``reference.rho``,
+        T_max and m ``performance.thrust_available``); a table gives
+        ``T_max(mach, h) (ρ/ρ_ref)^m``, m = 0 unless the file gives it, with
+        ``mach = V / a(h)`` in the US Standard Atmosphere 1976. The thrust force is then
+        at most this times ``(V/V_ref)^speed_exponent``.
 
         Parameters
         ----------
         rho : float or casadi expression
             Air density [slug/ft³ or kg/m³].
+        flight : Mapping, optional
+            ``{"V": airspeed, "h": altitude}`` (numbers or CasADi expressions, the file's
+            units); needed when ``T_max`` is a table.
 
         Returns
         -------
         float or casadi expression
+
+        Raises
+        ------
+        ValueError
+            ``T_max`` is a table and ``flight`` does not give V and h.
         """
         perf = self.performance
         if perf.T_max is None:
             return math.inf
-        return perf.T_max * (rho / self.rho) ** perf.density_exponent
+        lapse = (rho / self.rho) ** perf.density_exponent if perf.density_exponent else 1.0
+        if not isinstance(perf.T_max, TabulatedCoefficient):
+            return perf.T_max * lapse
+        if flight is None or not {"V", "h"} <= set(flight):
+            raise ValueError(f"flight must give 'V' and 'h' ({self.origin}: performance.thrust_available"
+                             f".T_max is a table over {', '.join(perf.T_max.over)}): "
+                             "thrust_available(rho, {'V': V, 'h': h})")
+        h = flight["h"]
+        mach = flight["V"] / atmosphere.standard_atmosphere(h, self.units, smooth=True).a
+        return perf.T_max.at({"mach": mach, "h": h}) * lapse
 
     @property
     def mass(self) -> float:
@@ -740,13 +762,50 @@ def _performance(section, origin: str) -> Performance:
         _check_keys(section[part], keys, spec["required"], f"performance.{part}", origin)
         for key, rule in spec["properties"].items():
             path = f"performance.{part}.{key}"
-            value = _number(section[part].get(key, rule.get("default")), path, origin)
+            given = section[part].get(key, rule.get("default"))
+            if key == "T_max" and isinstance(given, Mapping):
+                values[key] = _tabulated(given, path, origin)
+                continue
+            rule = next((r for r in rule.get("anyOf", ()) if r.get("type") == "number"), rule)
+            value = _number(given, path, origin)
             if "exclusiveMinimum" in rule and not value > rule["exclusiveMinimum"]:
                 raise AircraftDataError(origin, path, f"must be > {rule['exclusiveMinimum']:g}, got {value:g}")
             if "minimum" in rule and not value >= rule["minimum"]:
                 raise AircraftDataError(origin, path, f"must be >= {rule['minimum']:g}, got {value:g}")
             values[key] = value
+    thrust = section.get("thrust_available", {})
+    if isinstance(values.get("T_max"), TabulatedCoefficient) and "density_exponent" not in thrust:
+        values["density_exponent"] = 0.0        # the table is the thrust available itself
     return Performance(**values)
+
+
+#: The flight variables a table of the thrust available may be over (trim and the envelope know V and h).
+THRUST_TABLE_VARIABLES = ("mach", "h")
+
+
+def _check_thrust_table(perf: Performance, origin: str) -> None:
+    """A tabulated ``performance.thrust_available.T_max``: over mach and h only, lapsed at most once."""
+    table = perf.T_max
+    path = "performance.thrust_available"
+    if table is None or not isinstance(table, TabulatedCoefficient):
+        if table is not None:
+            T_max = _number(table, f"{path}.T_max", origin)
+            if T_max <= 0.0:
+                raise AircraftDataError(origin, f"{path}.T_max", f"must be > 0, got {T_max:g}")
+        return
+    odd = [name for name in table.over if name not in THRUST_TABLE_VARIABLES]
+    if odd:
+        raise AircraftDataError(origin, f"{path}.T_max.table.over", f"a thrust table may be over "
+                                f"{' and '.join(THRUST_TABLE_VARIABLES)} only, got {', '.join(odd)}; "
+                                "tabulate the largest thrust over Mach number and altitude")
+    if "h" in table.over and perf.density_exponent != 0.0:
+        raise AircraftDataError(origin, f"{path}.density_exponent", f"is {perf.density_exponent:g} but "
+                                "the table of T_max is over h, so it already holds the altitude lapse; "
+                                "remove density_exponent (or give 0)")
+    low = float(np.min(table.table.values))
+    if low <= 0.0:
+        raise AircraftDataError(origin, f"{path}.T_max.table.values", f"must be > 0 everywhere, got "
+                                f"{low:g}; the largest thrust of an engine is positive")
 
 
 def _reject_duplicates(pairs):

@@ -107,7 +107,8 @@ class StabilityDerivatives(ForceModel):
         )
         self.parameters = ((Var("rho", "slug/ft^3", "air density", data.rho),)
                            if density == "constant" else ())
-        self._tables_over = frozenset(name for value in data.coefficients.values()
+        tables = (*data.coefficients.values(), data.performance.T_max)    # the thrust bounds T
+        self._tables_over = frozenset(name for value in tables
                                       if isinstance(value, TabulatedCoefficient) for name in value.over)
 
     def _flight_variable(self, s: FlightState, name: str) -> ca.SX:

@@ -5,9 +5,10 @@ that trims steady, level flight within the limits, and the greatest the nearest 
 very fast one (the feasibility search of :mod:`aerotraj.trim.nearest`, which names
 the limit in the way): typically α_max (stall) below and the thrust available above.
 The ceiling is the altitude at which the two meet, where the thrust available equals
-the least thrust required (the absolute ceiling); above it no speed trims. The least
-thrust required at an altitude is found by golden section on V from the stall speed
-(trims without a thrust limit, the drag bucket), the ceiling by bisection on altitude
+the least thrust required (the absolute ceiling); above it no speed trims. The greatest
+excess thrust (available − required) at an altitude is found by golden section on V from
+the stall speed (trims without a thrust limit, the drag bucket; the thrust available at
+each speed, so a table of it over Mach counts), the ceiling by bisection on altitude
 of the excess thrust.
 """
 
@@ -19,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..aero.aircraft_data import TabulatedCoefficient
 from ..model import Model
 from ..trim import Level, trim
 from ..trim.thrust import thrust_available
@@ -40,12 +42,46 @@ def _edge(model: Model, V: float, h: float, towards: str):
     speed is not presented as one.
     """
     point = trim(model, Level(V, h))
+    if towards == "up to" and _thrust_over_mach(model) and not point.success:
+        top = _thrust_top_speed(model, V, h)
+        if top is not None:
+            return top, "thrust"
     if point.status == "limited":
         names = point.limiting
         return point.achievable.V, ",".join(LIMIT_KINDS.get(n, n) for n in names) or "limit"
     if point.success:
         return math.nan, f"no limit {towards} {V:.4g}"
     return math.nan, "no trim"
+
+
+def _thrust_over_mach(model: Model) -> bool:
+    """Whether the thrust available is a table over Mach number (so it changes with V)."""
+    T_max = model.data.performance.T_max
+    return isinstance(T_max, TabulatedCoefficient) and "mach" in T_max.over
+
+
+def _thrust_top_speed(model: Model, V: float, h: float) -> float | None:
+    """Greatest speed below the probe V at which the thrust required meets the available.
+
+    The nearest-trim search holds the thrust limit of the probe speed; with a thrust
+    available that changes with Mach number the top speed is instead the root of
+    ``T_required(V) − T_available(V)`` (thrust unlimited in the trims), bracketed by the
+    reference speed and the probe, found by bisection; None without a bracket (another
+    limit sets the edge).
+    """
+    lifted = dataclasses.replace(model.data.limits, T_max=None)
+
+    def shortfall(speed):
+        point = trim(model, Level(speed, h), limits=lifted)
+        return point["T"] - _available(model, speed, h) if point.success else math.nan
+
+    low, high = model.data.V, V
+    if not shortfall(low) < 0.0 < shortfall(high):
+        return None
+    while high - low > 1e-7 * high:                  # bisection: the shortfall grows with V here
+        mid = 0.5 * (low + high)
+        low, high = (mid, high) if shortfall(mid) < 0.0 else (low, mid)
+    return 0.5 * (low + high)
 
 
 @dataclass(frozen=True)
@@ -87,45 +123,47 @@ class Boundary:
                 "ceiling": clean([self.ceiling])[0], "V_ceiling": clean([self.V_ceiling])[0]}
 
 
-def _least_thrust(model: Model, h: float, V_ref: float) -> tuple[float, float]:
-    """(least thrust required, its speed) in level flight at h, thrust unlimited.
+def _available(model: Model, V: float, h: float) -> float:
+    """Thrust available at V, h: the performance data's, capped by the file's ``limits.T_max``."""
+    p = dict(zip(model.parameter_names, model.parameter_vector()))
+    available = thrust_available(model, V, h, p)
+    return min(available, math.inf if model.data.limits.T_max is None else model.data.limits.T_max)
+
+
+def _excess(model: Model, h: float, V_ref: float) -> tuple[float, float]:
+    """(greatest excess thrust, available − required, over V; its speed) at h, level flight.
 
     The speed range starts at the least trim speed without a thrust limit (stall); the
-    thrust required is unimodal in V (the drag bucket), minimised by golden section.
+    excess is unimodal in V (the drag bucket under a thrust available smooth in Mach),
+    maximised by golden section. With a thrust available independent of V this is the
+    thrust available less the least thrust required.
     """
     lifted = dataclasses.replace(model.data.limits, T_max=None)
     slow = trim(model, Level(SLOW * V_ref, h), limits=lifted)
     if not (slow.success or slow.status == "limited"):
-        return math.inf, math.nan
+        return -math.inf, math.nan
     a = slow.achievable.V if slow.status == "limited" else SLOW * V_ref
     b = 3.0 * a
 
-    def required(V):
+    def shortfall(V):
         point = trim(model, Level(V, h), limits=lifted)
-        return point["T"] if point.success else math.inf
+        return point["T"] - _available(model, V, h) if point.success else math.inf
 
     r = (math.sqrt(5) - 1) / 2
     c, d = b - r * (b - a), a + r * (b - a)
-    fc, fd = required(c), required(d)
+    fc, fd = shortfall(c), shortfall(d)
     while b - a > 1e-4 * b:           # T is flat at its minimum: 1e-4 in V is ~1e-8 in T
         if fc <= fd:
             b, d, fd = d, c, fc
             c = b - r * (b - a)
-            fc = required(c)
+            fc = shortfall(c)
         else:
             a, c, fc = c, d, fd
             d = a + r * (b - a)
-            fd = required(d)
+            fd = shortfall(d)
     V = 0.5 * (a + b)
-    return min(required(V), required(a)), V if required(V) <= required(a) else a
-
-
-def _excess(model: Model, h: float, V_ref: float) -> tuple[float, float]:
-    """(thrust available − least thrust required, speed of the latter) at h."""
-    least, V = _least_thrust(model, h, V_ref)
-    available = thrust_available(model, h, dict(zip(model.parameter_names, model.parameter_vector())))
-    available = min(available, math.inf if model.data.limits.T_max is None else model.data.limits.T_max)
-    return available - least, V
+    at_V, at_a = shortfall(V), shortfall(a)
+    return (-at_V, V) if at_V <= at_a else (-at_a, a)
 
 
 def envelope_boundary(model: Model, altitudes, *, ceiling_tol: float = 1.0, h_top: float | None = None) -> Boundary:

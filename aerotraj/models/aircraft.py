@@ -61,7 +61,8 @@ class AircraftModel(Model):
         :class:`~aerotraj.ocp.problem.OptimalControlProblem` applies them unless told
         ``limits=False``: the angle of attack within ``[alpha_min, alpha_max]``, each
         deflection within ``±max``, the thrust control ``0 <= T <= T_max`` and, with
-        performance data, ``T <= T_max (ρ/ρ_ref)^m`` at the density along the path
+        performance data, ``T <= T_max (ρ/ρ_ref)^m`` at the density along the path, or
+        ``T <= T_max(mach, h)`` of its table along the path
         (:meth:`~aerotraj.aero.aircraft_data.AircraftData.thrust_available`).
 
         Returns
@@ -78,7 +79,8 @@ class AircraftModel(Model):
                   ("T", 0.0, lim.T_max, "limits.T_max")]
         if self.data.performance.T_max is not None:
             rho = self["rho"]                      # the parameter, or the atmosphere's output
-            bounds.append((self["T"] - self.data.thrust_available(rho), None, 0.0,
+            flight = {"V": self["V"], "h": self["h"]}   # a table of the thrust is over mach, h
+            bounds.append((self["T"] - self.data.thrust_available(rho, flight), None, 0.0,
                            "performance.thrust_available"))
         return tuple(bounds)
 

@@ -15,7 +15,7 @@ The package, one job a module (each imports only those listed before it):
 * :mod:`~aerotraj.trim.conditions` — :class:`Level`, :class:`Climb`, :class:`Turn`
   (level or climbing), :class:`Sideslip`, :class:`PullUp` and the ninth equation each
   sets (the table of conditions);
-* :mod:`~aerotraj.trim.thrust` — the thrust available at the condition's altitude as
+* :mod:`~aerotraj.trim.thrust` — the thrust available at the condition's speed and altitude as
   the default thrust limit;
 * :mod:`~aerotraj.trim.problem` — the trim equations ``G(z, c, p) = 0`` of one model and
   kind of condition (7.1.13–7.1.15, 7.2.20, 7.3.14, 7.3.17; PM.1–PM.3 of a point mass),
@@ -65,7 +65,7 @@ def _limits_of(model: Model, limits: Limits | None, condition, pv) -> Limits:
         if not isinstance(limits, Limits):
             raise TrimError(f"limits must be an aerotraj.aero.aircraft_data.Limits, got {type(limits).__name__}")
         return limits
-    return _default_limits(model, condition.h, dict(zip(model.parameter_names, pv)))
+    return _default_limits(model, condition.V, condition.h, dict(zip(model.parameter_names, pv)))
 
 
 def trim(model: Model, condition, *, guess=None, limits: Limits | None = None, p=None,
@@ -88,7 +88,7 @@ def trim(model: Model, condition, *, guess=None, limits: Limits | None = None, p
     limits : Limits, optional
         Bounds on α, the control deflections and thrust; default the model's data
         file limits (``model.data.limits``) with ``T_max`` lowered to the thrust
-        available at the condition's altitude (:mod:`aerotraj.trim.thrust`), or the
+        available at the condition's speed and altitude (:mod:`aerotraj.trim.thrust`), or the
         documented defaults. Given explicitly, they are used as they are (no thrust
         available applied: this lifts it).
     p : mapping or sequence, optional

@@ -1,9 +1,10 @@
 """The thrust available at a trim condition: the data file's performance data as a limit.
 
 An aircraft data file with ``performance.thrust_available`` bounds the thrust control by
-``T <= T_max (ρ/ρ_ref)^m`` (:meth:`~aerotraj.aero.aircraft_data.AircraftData.thrust_available`),
-ρ the density at the condition: the model's parameter ``rho`` with constant density, the
-US Standard Atmosphere 1976 at the condition's altitude otherwise. :func:`_default_limits`
+``T <= T_max (ρ/ρ_ref)^m``, or by its table of Mach number and altitude
+(:meth:`~aerotraj.aero.aircraft_data.AircraftData.thrust_available`), at the condition's
+speed and altitude, ρ the density there: the model's parameter ``rho`` with constant
+density, the US Standard Atmosphere 1976 at the condition's altitude otherwise. :func:`_default_limits`
 lowers the file's ``limits.T_max`` to it, so a trim that needs more thrust than the
 engine gives is refused (status ``"limited"``) and its message says by how much.
 """
@@ -30,13 +31,15 @@ def _density(model: Model, h: float, p: dict) -> float:
     return float(p["rho"])
 
 
-def thrust_available(model: Model, h: float, p: dict) -> float:
-    """The largest thrust control at altitude ``h`` [force units]; inf without data.
+def thrust_available(model: Model, V: float, h: float, p: dict) -> float:
+    """The largest thrust control at airspeed ``V`` and altitude ``h`` [force units]; inf without data.
 
     Parameters
     ----------
     model : Model
         An aircraft model carrying its data file (``model.data``).
+    V : float
+        Airspeed [ft/s or m/s] (a table of the thrust available is over its Mach number).
     h : float
         Altitude [ft or m].
     p : dict
@@ -49,15 +52,21 @@ def thrust_available(model: Model, h: float, p: dict) -> float:
     data = getattr(model, "data", None)
     if data is None or data.performance.T_max is None:
         return math.inf
-    return data.thrust_available(_density(model, h, p))
+    rho = _density(model, h, p)
+    if math.isnan(rho):
+        return math.nan
+    try:
+        return float(data.thrust_available(rho, {"V": V, "h": h}))
+    except ValueError:           # a table over mach outside the atmosphere: the model's guard says so
+        return math.nan
 
 
-def _default_limits(model: Model, h: float, p: dict) -> Limits:
-    """The data file's limits with T_max lowered to the thrust available at ``h``."""
+def _default_limits(model: Model, V: float, h: float, p: dict) -> Limits:
+    """The data file's limits with T_max lowered to the thrust available at ``V``, ``h``."""
     data = getattr(model, "data", None)
     if data is None:
         return Limits()
-    available = thrust_available(model, h, p)
+    available = thrust_available(model, V, h, p)
     if math.isnan(available):
         return data.limits
     if available < (math.inf if data.limits.T_max is None else data.limits.T_max):
