@@ -165,7 +165,10 @@ def level_thrust_required(V, h):
         CL, CD = coefficients(alpha)
         return qS * (-CD * math.sin(alpha) - CL * math.cos(alpha)) + W * math.cos(alpha)
 
-    return thrust(brentq(z_force, -0.5, 0.5, xtol=1e-14))
+    alpha_max = ad.Limits().alpha_max                  # the file has no limits: the defaults
+    if z_force(alpha_max) > 0.0:
+        return math.inf                                # below the stall speed: no level flight
+    return thrust(brentq(z_force, -0.5, alpha_max, xtol=1e-14))
 
 
 def test_mach_table_sets_the_top_speed_as_the_hand_solution():
@@ -180,3 +183,30 @@ def test_mach_table_sets_the_top_speed_as_the_hand_solution():
     fast = trim(model, Level(boundary.V_max[0], h), limits=ad.Limits())
     assert fast["T"] == pytest.approx(table(boundary.V_max[0]), rel=1e-4)
     assert abs(envelope_boundary(numeric, [h]).V_max[0] / hand - 1) > 0.02    # the table changed it
+
+
+def mach_table_thrust(V, h):
+    """The MACH_TABLE thrust available by hand: linear in Mach, clamped, lapsed by σ(h)."""
+    return float(np.interp(V / speed_of_sound(h), [0.1, 0.2, 0.3], [560.0, 430.0, 260.0])) * sigma(h)
+
+
+def test_mach_table_trims_within_the_thrust_at_the_conditions_speed():
+    h = 5000.0
+    model = aircraft_model(AircraftData.from_dict(with_thrust(MACH_TABLE)), density="atmosphere")
+    hand = brentq(lambda V: level_thrust_required(V, h) - mach_table_thrust(V, h), 150.0, 330.0, xtol=1e-10)
+    assert trim(model, Level(0.99 * hand, h)).success
+    fast = trim(model, Level(1.01 * hand, h))
+    assert fast.status == "limited" and fast.limiting == ("T_max",)
+    assert f"exceeds the {mach_table_thrust(1.01 * hand, h):.4g}" in fast.message
+
+
+def test_mach_table_sets_the_ceiling_as_the_hand_solution():
+    model = aircraft_model(AircraftData.from_dict(with_thrust(MACH_TABLE)), density="atmosphere")
+    ceiling = envelope_boundary(model, [0.0], ceiling_tol=1.0).ceiling
+
+    def excess(h):                                   # greatest excess thrust over speed, by hand
+        speeds = np.linspace(80.0, 260.0, 721)
+        return max(mach_table_thrust(V, h) - level_thrust_required(V, h) for V in speeds)
+
+    hand = brentq(excess, 10000.0, 40000.0, xtol=1.0)
+    assert ceiling == pytest.approx(hand, rel=5e-3)   # the 5-digit closed-form σ and a 0.25 ft/s scan
