@@ -33,7 +33,16 @@ derivatives: along the static lift line ``CL = CL0 + CL_alpha α`` it must repro
 the reference (α = 0), the derivative model's drag ``CD0`` and slope ``CD_alpha``
 (``CD0_polar + k CL0² = CD0`` and ``2 k CL0 CL_alpha = CD_alpha``) within 0.5 %; a file
 that breaks this is rejected with the consistent values. Trim bounds the thrust control
-by the thrust available at its altitude (:mod:`aerotraj.trim`).
+by the thrust available at its speed and altitude (:mod:`aerotraj.trim`), an optimal
+control problem by it along the path, and the envelope's top speed and ceiling follow it
+(:mod:`aerotraj.envelope`).
+
+``performance.thrust_available.T_max`` may instead be a table (the form below) over
+``mach`` and/or ``h`` only, ``{"T_max": {"table": {"over": ["mach", "h"], ...}}}``: the
+largest thrust control itself at the flight's Mach number and altitude
+(:meth:`AircraftData.thrust_available`), with no density lapse unless the file gives a
+``density_exponent`` (allowed only for a table not over ``h``, which would lapse twice).
+Its values must be > 0.
 
 Tabulated coefficients
 ----------------------
