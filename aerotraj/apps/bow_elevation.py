@@ -50,7 +50,7 @@ from ._common import (UsageError, add_output_arguments, finite_float, format_tab
 from .arrow import plot_panels
 from .launch_plots import plot_views
 
-__all__ = ["add_arguments", "run", "main", "add_launch_arguments", "add_wind_arguments", "launch_data",
+__all__ = ["add_arguments", "run", "main", "add_launch_arguments", "add_wind_arguments", "launch_data", "console_wind",
            "plot_flight", "finish"]
 
 PROG = "aerotraj bow-elevation"
@@ -103,7 +103,22 @@ def launch_data(args: argparse.Namespace) -> dict:
         raise UsageError(f"--wind {args.wind:g}: a tailwind at least as fast as the launch speed ({speed:g} ft/s) "
                          f"overtakes the arrow (airspeed {speed + args.wind:g} ft/s at a level launch); the arrow "
                          f"model 7.3.35 needs speed + wind > 0: give a weaker tailwind or a faster --speed")
-    return {"height": convert(args.target_height, "in", "ft"), "speed": args.speed, "wind": args.wind}
+    return {"height": convert(args.target_height, "in", "ft"), "speed": args.speed, "wind": console_wind(args)}
+
+
+def console_wind(args: argparse.Namespace) -> Wind:
+    """The :class:`~aerotraj.models.Wind` of the console's wind options: the one place they are read.
+
+    ``--wind`` is the headwind as archers say it (against the shot positive, ``V_wx = −wind``),
+    ``--crosswind`` from left to right (``V_wy``), ``--wind-vertical`` upward (``V_wz = −up``);
+    a command without the last two has them zero.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed options.
+    """
+    return Wind(head=args.wind, cross=getattr(args, "crosswind", 0.0), vertical=getattr(args, "wind_vertical", 0.0))
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -199,7 +214,7 @@ def _check_combination(args: argparse.Namespace) -> None:
 
 def _run_3d(args: argparse.Namespace, out) -> int:
     """The 6-DOF answer: crosswind, vertical wind, or a line-of-sight target."""
-    wind = Wind(head=args.wind, cross=args.crosswind, vertical=args.wind_vertical)
+    wind = console_wind(args)
     launch = Launch3D(wind=wind, speed=args.speed, solver=args.solver)
     shot = None
     if args.distance is not None:

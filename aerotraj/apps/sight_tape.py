@@ -20,11 +20,10 @@ import argparse
 import math
 
 from ..launch import Launch3D, mark_distances, sight_tape
-from ..models.wind import Wind
 from ..units import convert
 from ._common import (UsageError, add_output_arguments, finite_float, format_table, make_main, open_output,
                       positive_float, progress_bar, publish, reports_errors)
-from .bow_elevation import add_launch_arguments, add_wind_arguments, launch_data
+from .bow_elevation import add_launch_arguments, add_wind_arguments, console_wind, launch_data
 from .launch_plots import plot_tape
 
 __all__ = ["add_arguments", "run", "main", "MAX_MARKS"]
@@ -86,7 +85,7 @@ def run(args: argparse.Namespace) -> int:
     """
     out = open_output(args.out)
     distances = _distances(args)
-    wind = Wind(head=args.wind, cross=args.crosswind, vertical=args.wind_vertical)
+    wind = console_wind(args)
     launch = Launch3D(wind=wind, speed=args.speed)
     tape = sight_tape(launch, [convert(d, "yd", "ft") for d in distances], inclination=math.radians(args.inclination),
                       progress=progress_bar("sight tape", quiet=getattr(args, "quiet", False)))

@@ -29,6 +29,7 @@ import numpy as np
 from ..launch import ProjectileLaunch, launch_state
 from ..models.projectile import ARROW_7_3_4, ARROW_DATA, ProjectileCase
 from ..models.projectile6dof import launch_state_6dof, projectile6dof_model
+from ..models.wind import Wind, along_wind
 
 __all__ = ["Launch", "PlanarLaunch", "SpatialLaunch", "VARIABLES", "UNITS", "DispersionError"]
 
@@ -66,7 +67,8 @@ class Launch:
     speed : float, optional
         Nominal launch speed relative to the ground [ft/s] (default the case's V0).
     wind_x, wind_z : float
-        Nominal constant wind in Earth axes [ft/s] (``wind_x`` > 0 a tailwind, 7.3.14).
+        Nominal constant wind in Earth axes [ft/s]: the model's ``V_wx, V_wz`` (7.3.14), the
+        physical vector (``wind_x`` > 0 blows toward the target, a tailwind; ``wind_z`` > 0 down).
     """
 
     #: The variables this model can disperse.
@@ -104,7 +106,7 @@ class Launch:
 
     @classmethod
     def aimed(cls, range: float, *, case: ProjectileCase = ARROW_7_3_4, height: float = 0.0,
-              speed: float | None = None, wind: float = 0.0) -> "PlanarLaunch":
+              speed: float | None = None, wind: "Wind | float" = 0.0) -> "PlanarLaunch":
         """The launch aimed at the target: the low-arc bow elevation of :mod:`aerotraj.launch`.
 
         Parameters
@@ -117,8 +119,10 @@ class Launch:
             Target height [ft].
         speed : float, optional
             Launch speed [ft/s].
-        wind : float
-            Constant horizontal wind [ft/s], headwind positive (as :meth:`ProjectileLaunch.elevation`).
+        wind : Wind or float
+            The constant head- or tailwind, as :meth:`ProjectileLaunch.elevation` takes it (a
+            :class:`~aerotraj.models.Wind`, or a number: the headwind [ft/s]); the launch
+            keeps its vector, ``wind_x = V_wx``.
 
         Raises
         ------
@@ -128,7 +132,7 @@ class Launch:
         hit = ProjectileLaunch(case).elevation(range, height=height, speed=speed, wind=wind)
         if not hit.success:
             raise DispersionError(f"cannot aim at the target: {hit.message}")
-        return cls(range, hit.elevation, case=case, height=height, speed=speed, wind_x=-wind)
+        return cls(range, hit.elevation, case=case, height=height, speed=speed, wind_x=along_wind(wind))
 
     @property
     def model(self):

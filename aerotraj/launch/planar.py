@@ -30,6 +30,8 @@ import numpy as np
 
 from .. import frames
 from ..models.projectile import ARROW_7_3_4, ProjectileCase
+from ..models.wind import Wind, along_wind
+from ..model import ModelInputError
 from ..ocp import OptimalControlProblem, ProblemError, Solution
 from ..units import convert
 from .base import ELEVATION_LIMITS, LaunchSolvers, check_line_of_sight, check_wind, converged, failure, record
@@ -205,8 +207,8 @@ class ProjectileLaunch(LaunchSolvers):
         V0 : float
             Launch speed [ft/s].
         wind : float
-            Wind component V_wx [ft/s] of the launch data; the guess's airspeed ``u`` is
-            the vacuum ground speed relative to it.
+            Headwind [ft/s] of the launch data (``−V_wx``); the guess's airspeed ``u`` is
+            the vacuum ground speed relative to the air.
         along : {"x_f", "t"}
             Independent variable of the guess: range or time.
         """
@@ -321,15 +323,19 @@ class ProjectileLaunch(LaunchSolvers):
     # -- answers -----------------------------------------------------------------------------
     def _data(self, height, speed, wind):
         V0 = self.case.V0 if speed is None else float(speed)
-        for name, val in (("speed", V0), ("height", height), ("wind", wind)):
+        for name, val in (("speed", V0), ("height", height)):
             if not math.isfinite(val):
                 raise ProblemError(f"{name} must be finite, got {val}")
         if not V0 > 0:
             raise ProblemError(f"speed must be positive, got {V0} ft/s")
-        check_wind(V0, (-float(wind), 0.0, 0.0))
-        return {"H": float(height), "V0": V0, "V_wx": -float(wind)}
+        try:
+            V_wx = along_wind(wind)
+        except ModelInputError as err:
+            raise ProblemError(str(err)) from None
+        check_wind(V0, (V_wx, 0.0, 0.0))
+        return {"H": float(height), "V0": V0, "V_wx": V_wx}
 
-    def max_range(self, *, height: float = 0.0, speed: float | None = None, wind: float = 0.0) -> LaunchResult:
+    def max_range(self, *, height: float = 0.0, speed: float | None = None, wind: "Wind | float" = 0.0) -> LaunchResult:
         """Launch angle of maximum range at a target height (level ground for ``height = 0``).
 
         The NLP starts from the longest of the flights of :meth:`scan` (a start computed
@@ -345,7 +351,8 @@ class ProjectileLaunch(LaunchSolvers):
         speed : float, optional
             Launch speed relative to the ground [ft/s] (default the case's V0).
         wind : float
-            Constant horizontal wind [ft/s], headwind positive.
+            The wind: a :class:`~aerotraj.models.Wind` (head- or tailwind only, constant), or
+            a number, the headwind [ft/s] (against the shot positive, ``V_wx = −wind``).
         """
         data = self._data(height, speed, wind)
         return self.remembered(("max_range", *sorted(data.items())), lambda: self._maximum_range(data))
@@ -389,7 +396,7 @@ class ProjectileLaunch(LaunchSolvers):
                 out.append((math.radians(degrees), float(flight["x_f"][-1])))
         return out
 
-    def elevation(self, range: float, *, height: float = 0.0, speed: float | None = None, wind: float = 0.0,
+    def elevation(self, range: float, *, height: float = 0.0, speed: float | None = None, wind: "Wind | float" = 0.0,
                   arc: str = "low", solver: str | None = None) -> LaunchResult:
         """Launch elevation that puts the projectile at ``height`` at ``range``.
 
@@ -411,7 +418,8 @@ class ProjectileLaunch(LaunchSolvers):
         speed : float, optional
             Launch speed relative to the ground [ft/s].
         wind : float
-            Constant horizontal wind [ft/s], headwind positive.
+            The wind: a :class:`~aerotraj.models.Wind` (head- or tailwind only, constant), or
+            a number, the headwind [ft/s] (against the shot positive, ``V_wx = −wind``).
         arc : {"low", "high"}
             Below or above the launch angle whose flight reaches the highest point at
             ``range`` (:meth:`envelope`; on level ground both arcs also lie on either
@@ -472,7 +480,7 @@ class ProjectileLaunch(LaunchSolvers):
             theta_g = self.vacuum_elevation(range, data["V0"], self.case.g, arc, data["H"])
             theta_g = min(max(theta_g, lo + margin), hi - margin)
             target = self.solver("target", self.target_intervals(range))
-            guess = self.vacuum_guess(theta_g, data["V0"], wind)
+            guess = self.vacuum_guess(theta_g, data["V0"], -data["V_wx"])
         else:
             target = self.solver("target_time")
             guess = self.high_arc_guess(range, data, lo, hi)
@@ -511,7 +519,7 @@ class ProjectileLaunch(LaunchSolvers):
         """
         return self.vacuum_guess(theta0, params["V0"], -params["V_wx"])
 
-    def envelope(self, range: float, *, speed: float | None = None, wind: float = 0.0
+    def envelope(self, range: float, *, speed: float | None = None, wind: "Wind | float" = 0.0
                  ) -> tuple[float, float] | None:
         """``(θ0, height)`` of the highest point any launch reaches at ``range`` [rad, ft].
 
@@ -533,7 +541,7 @@ class ProjectileLaunch(LaunchSolvers):
         return (sol.variables["theta0"], -sol.final_state["z_f"]) if converged(sol) else None
 
     def resolve(self, range: float, *, start: LaunchResult, height: float = 0.0, speed: float | None = None,
-                wind: float = 0.0, solver: str | None = None) -> LaunchResult:
+                wind: "Wind | float" = 0.0, solver: str | None = None) -> LaunchResult:
         """Re-solve the target NLP of ``start`` from its solution (same mesh, θ0 within the limits).
 
         The parametric re-solve, warm only from what the caller passes: no rebuild, no

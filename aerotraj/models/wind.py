@@ -32,7 +32,7 @@ import numpy as np
 
 from ..model import Guard, ModelInputError, Var
 
-__all__ = ["Wind", "PROFILES"]
+__all__ = ["Wind", "PROFILES", "along_wind"]
 
 #: Wind profiles a :class:`Wind` may have.
 PROFILES = ("constant", "power")
@@ -83,6 +83,22 @@ class Wind:
             if not 0 <= self.exponent < 1:
                 raise ModelInputError(f"Wind: exponent must lie in [0, 1) (1/7 over open ground), "
                                       f"got {self.exponent}")
+
+    @classmethod
+    def from_vector(cls, V_wx: float = 0.0, V_wy: float = 0.0, V_wz: float = 0.0, **profile) -> "Wind":
+        """The wind of the physical vector ``V_w = (V_wx, V_wy, V_wz)`` in Earth axes (7.3.14).
+
+        The book's sign: ``V_wx > 0`` blows toward the target (a tailwind), ``V_wy > 0`` from
+        left to right, ``V_wz > 0`` down. ``Wind.from_vector(*w.vector) == w`` for every wind.
+
+        Parameters
+        ----------
+        V_wx, V_wy, V_wz : float
+            Components [ft/s] at the reference height, x_f downrange, y_f right, z_f down.
+        **profile
+            ``profile``, ``exponent``, ``reference_height``, ``launch_height`` as for :class:`Wind`.
+        """
+        return cls(head=-float(V_wx), cross=float(V_wy), vertical=-float(V_wz), **profile)
 
     @property
     def vector(self) -> tuple[float, float, float]:
@@ -145,3 +161,33 @@ class Wind:
         return [Guard("above_ground", self.launch_height + h,
                       f"the power-law wind profile needs the projectile above the ground (height above "
                       f"the launch point > −{self.launch_height:g} ft): stop the flight at the ground")]
+
+
+def along_wind(wind) -> float:
+    """``V_wx`` [ft/s] of the wind of a planar (x_f, z_f) shot: a :class:`Wind` or a headwind.
+
+    The planar launch and dispersion take ``wind=`` as a :class:`Wind`; a plain number is
+    kept as the documented shorthand for a headwind (``wind=5.0`` is ``Wind(head=5.0)``,
+    ``V_wx = −5``). A wind the plane cannot hold is refused, not dropped.
+
+    Parameters
+    ----------
+    wind : Wind or float
+        The wind; a number is a headwind [ft/s], against the shot positive.
+
+    Raises
+    ------
+    ModelInputError
+        A crosswind, a vertical wind or a power-law profile (give them to ``Launch3D``), or a
+        number that is not finite.
+    """
+    if not isinstance(wind, Wind):
+        try:
+            wind = Wind(head=float(wind))
+        except (TypeError, ValueError):
+            raise ModelInputError(f"wind must be an aerotraj.models.Wind or a headwind in ft/s "
+                                  f"(e.g. Wind(head=5.0) or 5.0), got {wind!r}") from None
+    if wind.cross != 0.0 or wind.vertical != 0.0 or wind.profile != "constant":
+        raise ModelInputError(f"wind: the planar shot holds only a constant head- or tailwind, got {wind}; "
+                              f"give a crosswind, a vertical wind or a power-law profile to Launch3D")
+    return wind.vector[0]
