@@ -217,3 +217,20 @@ def test_bad_studies_are_refused_with_the_reason(launch):
     with pytest.raises(DispersionError, match="cannot aim"):
         PlanarLaunch.aimed(1200.0)
     assert PlanarLaunch(R, 0.1, case=ARROW_7_3_4).nominal["K3"] == K["K3"]
+
+
+def test_spatial_aim_in_a_crosswind_puts_the_mean_impact_on_the_target():
+    from aerotraj.models import Wind
+    wind = Wind(cross=8.0)                                    # from the left, V_wy = +8 ft/s
+    aimed = SpatialLaunch.aimed(R, wind=wind)
+    assert aimed.azimuth < 0 and aimed.wind_y == 8.0          # aimed left, into the wind
+    height, cross = scipy_6dof(210.0, aimed.elevation, aimed.azimuth, wind.vector)   # independent re-flight
+    assert abs(height) < 1e-3 and abs(cross) < 1e-3          # [ft]
+    study = Dispersion(aimed, {"wind_y": Normal(0.5), "azimuth": Normal(math.radians(0.05))}, samples=400, seed=3)
+    result, lin = study.run(), study.linear()
+    s = result.summary("crossrange")
+    se = s["sd"] / math.sqrt(400)
+    assert abs(s["mean"]) < 3 * se and abs(lin.mean["crossrange"]) < 1e-3
+    # the planar aim (azimuth 0) would land downwind, many standard errors off the target
+    _, drift = scipy_6dof(210.0, SpatialLaunch.aimed(R).elevation, 0.0, wind.vector)
+    assert drift > 20 * se

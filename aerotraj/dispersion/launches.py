@@ -26,7 +26,7 @@ import math
 import casadi as ca
 import numpy as np
 
-from ..launch import ProjectileLaunch, launch_state
+from ..launch import Launch3D, ProjectileLaunch, launch_state
 from ..models.projectile import ARROW_7_3_4, ARROW_DATA, ProjectileCase
 from ..models.projectile6dof import launch_state_6dof, projectile6dof_model
 from ..models.wind import Wind, along_wind
@@ -260,6 +260,65 @@ class SpatialLaunch(Launch):
 
     variables = VARIABLES
     signals = {"height": "h", "crossrange": "y_f", "time": "t", "speed": "V", "angle": "gamma"}
+
+    def __init__(self, range: float, elevation: float, *, azimuth: float = 0.0, wind_y: float = 0.0, **launch):
+        super().__init__(range, elevation, **launch)
+        for name, val in (("azimuth", azimuth), ("wind_y", wind_y)):
+            if not math.isfinite(val):
+                raise DispersionError(f"{name} must be finite, got {val}")
+        self.azimuth, self.wind_y = float(azimuth), float(wind_y)
+
+    @property
+    def key(self) -> tuple:
+        """What defines the launch: its class and data, azimuth and crosswind too."""
+        return (*super().key, self.azimuth, self.wind_y)
+
+    @property
+    def nominal(self) -> dict[str, float]:
+        """The nominal value of each variable: the aim's azimuth and the wind vector too."""
+        return {**super().nominal, "azimuth": self.azimuth, "wind_y": self.wind_y}
+
+    @classmethod
+    def aimed(cls, range: float, *, case: ProjectileCase = ARROW_7_3_4, height: float = 0.0,
+              speed: float | None = None, wind: "Wind | float" = 0.0) -> "SpatialLaunch":
+        """The launch aimed at the target in 3-D: elevation and azimuth for the wind vector.
+
+        Without a crosswind or vertical wind the aim is the planar low-arc elevation (the
+        6-DOF arrow reproduces 7.3.35 in the vertical plane); with one it is the low-arc
+        elevation and azimuth of :meth:`aerotraj.launch.Launch3D.aim`, so the nominal
+        flight ends on the target.
+
+        Parameters
+        ----------
+        range : float
+            Target range [ft], straight ahead (``y_f = 0``).
+        case : ProjectileCase
+            The projectile.
+        height : float
+            Target height [ft].
+        speed : float, optional
+            Launch speed [ft/s].
+        wind : Wind or float
+            A constant :class:`~aerotraj.models.Wind`, or a number: the headwind [ft/s].
+
+        Raises
+        ------
+        DispersionError
+            No aim hits the target, or the wind is not constant (the dispersed model's wind).
+        """
+        if not isinstance(wind, Wind):
+            wind = Wind.from_vector(along_wind(wind))
+        if wind.profile != "constant":
+            raise DispersionError(f"wind: the dispersion flies a constant wind, got the {wind.profile!r} profile; "
+                                  f"give Wind(profile='constant')")
+        if wind.cross == 0.0 and wind.vertical == 0.0:
+            return super().aimed(range, case=case, height=height, speed=speed, wind=wind)
+        aim = Launch3D(case, wind=wind, speed=speed).aim(range, 0.0, height)
+        if not aim.success:
+            raise DispersionError(f"cannot aim at the target: {aim.message}")
+        V_wx, V_wy, V_wz = wind.vector
+        return cls(range, aim.elevation, azimuth=aim.azimuth, wind_y=V_wy, case=case, height=height, speed=speed,
+                   wind_x=V_wx, wind_z=V_wz)
 
     def _build_model(self):
         """The 6-DOF arrow in range: states ``u v w p q r t y_f z_f e0 ex ey ez``."""
