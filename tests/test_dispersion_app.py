@@ -9,6 +9,8 @@ import pytest
 
 from aerotraj import cli
 from aerotraj.dispersion import Dispersion, Normal, SpatialLaunch
+from aerotraj.launch import Launch3D
+from aerotraj.models import Wind
 
 
 def test_json_holds_the_statistics_of_the_study_it_ran(capsys, tmp_path):
@@ -62,3 +64,15 @@ def test_an_out_directory_that_cannot_be_made_is_refused_before_the_work(capsys)
     assert cli.main(["dispersion", "--samples", "10", "--out", "/proc/aerotraj-nope"]) == 2
     err = capsys.readouterr()
     assert "--out '/proc/aerotraj-nope'" in err.err and err.out == ""
+
+
+def test_crosswind_is_aimed_off_so_the_mean_impact_is_on_the_target(capsys):
+    assert cli.main(["dispersion", "--crosswind", "8", "--samples", "300", "--seed", "2", "--json", "--quiet"]) == 0
+    printed = json.loads(capsys.readouterr().out)
+    assert printed["wind_ft_s"] == [0.0, 8.0, 0.0]                  # from the left: V_wy = +8 (7.3.14)
+    aim = Launch3D(wind=Wind(cross=8.0)).aim(300.0)                  # the library's 3-D aim
+    assert printed["azimuth_deg"] == pytest.approx(math.degrees(aim.azimuth), abs=1e-9) and aim.azimuth < 0
+    assert printed["elevation_deg"] == pytest.approx(math.degrees(aim.elevation), abs=1e-9)
+    # 8 ft/s from the left drifts an arrow aimed straight about 13.5 in to the right at 100 yd
+    cross = printed["impact_crossrange_in"]
+    assert abs(cross["mean"]) < 3 * cross["sd"] / math.sqrt(300)

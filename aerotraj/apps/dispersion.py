@@ -1,10 +1,11 @@
 """Monte Carlo dispersion of the Example 7.3.4 arrow at a target: where do the arrows land?
 
 ``aerotraj dispersion [--range YD] [--target-height IN] [--speed FT/S] [--wind FT/S]
-[--samples N] [--speed-sd FT/S] [--elevation-sd DEG] [--azimuth-sd DEG] [--wind-sd FT/S] [--seed N]
+[--crosswind FT/S] [--wind-vertical FT/S] [--samples N] [--speed-sd FT/S] [--elevation-sd DEG] [--azimuth-sd DEG] [--wind-sd FT/S] [--seed N]
 [--workers N | --scheduler ADDRESS] [--target-radius IN] [--json] [--out DIR]``
 
-Aims at the target first (the low-arc bow elevation of ``aerotraj bow-elevation``), then
+Aims at the target first (the low-arc bow elevation of ``aerotraj bow-elevation``; with
+``--crosswind`` or ``--wind-vertical`` its elevation and azimuth for that wind), then
 flies ``--samples`` launches of the six-degree-of-freedom arrow whose speed, elevation,
 azimuth and horizontal wind (along and across the range, each with ``--wind-sd``)
 scatter normally about the aimed launch (:mod:`aerotraj.dispersion`: the compiled batch
@@ -30,7 +31,7 @@ from ..parallel import DistributedUnavailable
 from ..units import convert
 from ._common import (UsageError, add_cluster_arguments, add_output_arguments, check_cluster, count, finite_float,
                       format_table, make_main, open_output, positive_float, progress_bar, publish, reports_errors)
-from .bow_elevation import add_launch_arguments, launch_data
+from .bow_elevation import add_launch_arguments, add_wind_arguments, launch_data
 
 __all__ = ["add_arguments", "run", "main", "result_json", "MAX_SAMPLES"]
 
@@ -60,6 +61,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--range", type=positive_float, default=100.0, metavar="YD",
                         help="downrange distance of the target [yd] (default 100)")
     add_launch_arguments(parser)
+    add_wind_arguments(parser)
     parser.add_argument("--samples", type=count(2, MAX_SAMPLES, "samples"), default=10_000, metavar="N",
                         help=f"Monte Carlo samples (default 10000, at most {MAX_SAMPLES})")
     parser.add_argument("--speed-sd", type=_spread, default=3.0, metavar="FT/S",
@@ -112,6 +114,8 @@ def result_json(args: argparse.Namespace, study: Dispersion, result, linear) -> 
         "range_yd": args.range,
         "target_height_in": args.target_height,
         "elevation_deg": math.degrees(study.launch.elevation),
+        "azimuth_deg": math.degrees(study.launch.azimuth),
+        "wind_ft_s": [study.launch.wind_x, study.launch.wind_y, study.launch.wind_z],   # V_wx, V_wy, V_wz (7.3.14)
         "dispersions": {"speed_sd_ft_s": args.speed_sd, "elevation_sd_deg": args.elevation_sd,
                         "azimuth_sd_deg": args.azimuth_sd, "wind_sd_ft_s": args.wind_sd},
         "model": "6-DOF arrow (quaternion 7.2.20, axisymmetric 7.3.33), range domain",
