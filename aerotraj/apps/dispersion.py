@@ -1,7 +1,8 @@
 """Monte Carlo dispersion of the Example 7.3.4 arrow at a target: where do the arrows land?
 
 ``aerotraj dispersion [--range YD] [--target-height IN] [--speed FT/S] [--wind FT/S]
-[--crosswind FT/S] [--wind-vertical FT/S] [--samples N] [--speed-sd FT/S] [--elevation-sd DEG] [--azimuth-sd DEG] [--wind-sd FT/S] [--seed N]
+[--crosswind FT/S] [--wind-vertical FT/S] [--samples N] [--speed-sd FT/S] [--elevation-sd DEG]
+[--azimuth-sd DEG] [--wind-sd FT/S] [--seed N]
 [--workers N | --scheduler ADDRESS] [--target-radius IN] [--json] [--out DIR]``
 
 Aims at the target first (the low-arc bow elevation of ``aerotraj bow-elevation``; with

@@ -351,7 +351,8 @@ class Launch3D(LaunchSolvers):
 
     def _planar_aim(self, data: dict, chi: float, target: tuple, arc: str) -> AimResult:
         """In the vertical plane the 6-DOF equations are exactly 7.3.35: the planar answer, aimed at the bearing."""
-        res = self.planar().elevation(data["D"], height=data["H"], speed=self.speed, wind=-data["V_wx"], arc=arc,
+        along = Wind.from_vector(data["V_wx"])
+        res = self.planar().elevation(data["D"], height=data["H"], speed=self.speed, wind=along, arc=arc,
                                       solver=self.default_solver)
         known = None if res.max_range is None else (*res.max_range, chi)
         return AimResult(res.success, res.message, res.elevation, chi if res.success else math.nan, *target,
@@ -382,8 +383,8 @@ class Launch3D(LaunchSolvers):
 
     def _high_arc(self, data: dict, known) -> Solution | None:
         """The time-domain high arc, from the planar high arc in the wind along the bearing."""
-        planar = self.planar().elevation(data["D"], height=data["H"], speed=self.speed, wind=-data["V_wx"],
-                                         arc="high")
+        along = Wind.from_vector(data["V_wx"])
+        planar = self.planar().elevation(data["D"], height=data["H"], speed=self.speed, wind=along, arc="high")
         if not planar.success:
             return None
         traj = planar.solution.resample(self._time_mesh["intervals"] * 4 + 1)
@@ -420,7 +421,7 @@ class Launch3D(LaunchSolvers):
 
     def _maximum_range(self, data: dict, chi: float, height: float) -> AimResult:
         c, s = math.cos(chi), math.sin(chi)
-        planar = self.planar().max_range(height=height, speed=self.speed, wind=-data["V_wx"])
+        planar = self.planar().max_range(height=height, speed=self.speed, wind=Wind.from_vector(data["V_wx"]))
         target = (math.nan, math.nan, float(height))
         if not planar.success:
             return AimResult(False, f"maximum range: no start from the planar problem ({planar.message})",
