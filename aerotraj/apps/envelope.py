@@ -27,8 +27,9 @@ import math
 import numpy as np
 
 from ..aero.aircraft_data import load_aircraft
+from ..aero.jsbsim import is_jsbsim_source
 from ..envelope import flight_envelope
-from ..envelope.plot import plot_envelope, plot_modes
+from ..plotting import envelope_figure, envelope_modes_figure, save_figure
 from ..parallel import DistributedUnavailable
 from ._common import UsageError, add_cluster_arguments, add_output_arguments, check_cluster, finite_float, \
     format_table, open_output, positive_float, progress_bar, publish, reports_errors
@@ -76,6 +77,11 @@ def run(args: argparse.Namespace) -> int:
                          f"the time and memory of a run)")
     check_cluster(args)
     out = open_output(args.out)
+    if is_jsbsim_source(args.aircraft):
+        raise UsageError(f"AIRCRAFT {args.aircraft!r}: the envelope needs the limits and thrust data of an "
+                         f"aircraft data file (JSON); a JSBSim aircraft's stall and engine thrust are not "
+                         f"imported as limits yet: trim it at each speed with aerotraj trim "
+                         f"{args.aircraft} --speeds VMIN VMAX")
     data = load_aircraft(args.aircraft)
     top = 6000.0 if data.units == "si" else 20000.0
     altitudes = args.altitudes if args.altitudes is not None else np.linspace(0.0, top, DEFAULT_ALTITUDES)
@@ -90,9 +96,9 @@ def run(args: argparse.Namespace) -> int:
     if out is not None:
         env.save(out.staging)
         out.adopt()
-        for name, plot in (("envelope.png", plot_envelope), ("modes.png", plot_modes)):
+        for name, figure in (("envelope.png", envelope_figure), ("modes.png", envelope_modes_figure)):
             with out.path(name) as tmp:
-                plot(env, tmp)
+                save_figure(figure(env), tmp, dpi=110)
     return publish(args, result, _report(env), out, success=bool(env.trimmed.any()), prog=PROG,
                    message="no grid point trims in steady level flight within the limits; choose speeds "
                            "between the least and greatest trim speeds above")
