@@ -253,9 +253,20 @@ class PlanarLaunch(Launch):
 class SpatialLaunch(Launch):
     """The nominal launch of the 6-DOF arrow, and its dispersed inputs: azimuth and crosswind too.
 
-    Parameters as for :class:`Launch`; the nominal azimuth is 0 (along ``x_f``) and the
-    nominal crosswind 0, so the aimed elevation of the vertical plane holds (the 6-DOF
-    model reproduces 7.3.35 there).
+    :meth:`aimed` gives the elevation and azimuth for a wind vector (a crosswind needs an
+    azimuth); without a crosswind the aim is the vertical plane's (the 6-DOF model
+    reproduces 7.3.35 there).
+
+    Parameters
+    ----------
+    range, elevation
+        As for :class:`Launch`.
+    azimuth : float
+        Nominal launch azimuth ψ0 [rad], right of ``x_f`` positive (default 0).
+    wind_y : float
+        Nominal crosswind ``V_wy`` [ft/s], the model's (7.3.14): from left to right positive.
+    **launch
+        ``case``, ``height``, ``speed``, ``wind_x``, ``wind_z`` as for :class:`Launch`.
     """
 
     variables = VARIABLES
