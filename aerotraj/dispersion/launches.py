@@ -301,14 +301,8 @@ class SpatialLaunch(Launch):
 
         Parameters
         ----------
-        range : float
-            Target range [ft], straight ahead (``y_f = 0``).
-        case : ProjectileCase
-            The projectile.
-        height : float
-            Target height [ft].
-        speed : float, optional
-            Launch speed [ft/s].
+        range, case, height, speed
+            As for :meth:`Launch.aimed`; the target is straight ahead (``y_f = 0``).
         wind : Wind or float
             A constant :class:`~aerotraj.models.Wind`, or a number: the headwind [ft/s].
 
