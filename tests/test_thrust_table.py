@@ -210,3 +210,14 @@ def test_mach_table_sets_the_ceiling_as_the_hand_solution():
 
     hand = brentq(excess, 10000.0, 40000.0, xtol=1.0)
     assert ceiling == pytest.approx(hand, rel=5e-3)   # the 5-digit closed-form σ and a 0.25 ft/s scan
+
+
+def test_trim_thrust_available_of_a_table_needs_the_speed():
+    from aerotraj.trim.thrust import thrust_available
+
+    model = aircraft_model(AircraftData.from_dict(with_thrust(MACH_TABLE)), density="atmosphere")
+    p = dict(zip(model.parameter_names, model.parameter_vector()))
+    V = 0.25 * speed_of_sound(5000.0)
+    assert thrust_available(model, 5000.0, p, V) == pytest.approx(mach_table_thrust(V, 5000.0), rel=1e-4)
+    with pytest.raises(ValueError, match="V must be given"):
+        thrust_available(model, 5000.0, p)

@@ -126,7 +126,7 @@ class Boundary:
 def _available(model: Model, V: float, h: float) -> float:
     """Thrust available at V, h: the performance data's, capped by the file's ``limits.T_max``."""
     p = dict(zip(model.parameter_names, model.parameter_vector()))
-    available = thrust_available(model, V, h, p)
+    available = thrust_available(model, h, p, V)
     return min(available, math.inf if model.data.limits.T_max is None else model.data.limits.T_max)
 
 

@@ -15,7 +15,7 @@ import dataclasses
 import math
 
 from .. import atmosphere
-from ..aero.aircraft_data import Limits
+from ..aero.aircraft_data import Limits, TabulatedCoefficient
 from ..model import Model
 
 __all__ = ["thrust_available"]
@@ -31,32 +31,41 @@ def _density(model: Model, h: float, p: dict) -> float:
     return float(p["rho"])
 
 
-def thrust_available(model: Model, V: float, h: float, p: dict) -> float:
-    """The largest thrust control at airspeed ``V`` and altitude ``h`` [force units]; inf without data.
+def thrust_available(model: Model, h: float, p: dict, V: float | None = None) -> float:
+    """The largest thrust control at altitude ``h`` (and airspeed ``V``) [force units]; inf without data.
 
     Parameters
     ----------
     model : Model
         An aircraft model carrying its data file (``model.data``).
-    V : float
-        Airspeed [ft/s or m/s] (a table of the thrust available is over its Mach number).
     h : float
         Altitude [ft or m].
     p : dict
         Parameter values by name (``rho`` with constant density).
+    V : float, optional
+        Airspeed [ft/s or m/s]; needed when the file tabulates the thrust available
+        (over the Mach number ``V / a(h)``).
 
     Returns
     -------
     float
+
+    Raises
+    ------
+    ValueError
+        The thrust available is a table and ``V`` is not given.
     """
     data = getattr(model, "data", None)
     if data is None or data.performance.T_max is None:
         return math.inf
+    if V is None and isinstance(data.performance.T_max, TabulatedCoefficient):
+        raise ValueError(f"V must be given: {data.origin}: performance.thrust_available.T_max is a table over "
+                         f"{', '.join(data.performance.T_max.over)}; call thrust_available(model, h, p, V=...)")
     rho = _density(model, h, p)
     if math.isnan(rho):
         return math.nan
     try:
-        return float(data.thrust_available(rho, {"V": V, "h": h}))
+        return float(data.thrust_available(rho, None if V is None else {"V": V, "h": h}))
     except ValueError:           # a table over mach outside the atmosphere: the model's guard says so
         return math.nan
 
@@ -66,7 +75,7 @@ def _default_limits(model: Model, V: float, h: float, p: dict) -> Limits:
     data = getattr(model, "data", None)
     if data is None:
         return Limits()
-    available = thrust_available(model, V, h, p)
+    available = thrust_available(model, h, p, V)
     if math.isnan(available):
         return data.limits
     if available < (math.inf if data.limits.T_max is None else data.limits.T_max):
