@@ -114,6 +114,13 @@ class Model:
         Column of output expressions.
     guards : tuple of Guard
         Validity conditions checked by numeric evaluation and by the consumers.
+    air_velocity : tuple of str
+        The states that are the velocity relative to the air mass (``u, v, w`` of
+        7.3.14), if any; where two phases' winds differ, these jump and the ground
+        velocity carries across (:mod:`aerotraj.ocp.airmass`).
+    ground_position : tuple of str
+        The position states whose rates are the velocity relative to the ground
+        (``x_f, y_f, z_f``), one per ``air_velocity`` state.
     """
 
     name: str
@@ -129,8 +136,17 @@ class Model:
     outputs: tuple[Var, ...] = ()
     y: ca.SX = field(default_factory=lambda: ca.SX(0, 1))
     guards: tuple[Guard, ...] = ()
+    air_velocity: tuple[str, ...] = ()
+    ground_position: tuple[str, ...] = ()
 
     def __post_init__(self):
+        for kind in ("air_velocity", "ground_position"):
+            stray = [n for n in getattr(self, kind) if n not in self.state_names]
+            if stray:
+                raise ValueError(f"{kind} names {stray[0]!r}, which is not a state of model {self.name!r}")
+        if len(self.air_velocity) != len(self.ground_position):
+            raise ValueError(f"air_velocity {self.air_velocity} and ground_position {self.ground_position} "
+                             f"must name as many states")
         for kind, vars_, sym in (("state", self.states, self.x), ("control", self.controls, self.u),
                                  ("parameter", self.parameters, self.p)):
             if sym.shape != (len(vars_), 1) and not (len(vars_) == 0 and sym.numel() == 0):
@@ -484,9 +500,10 @@ class Model:
                       f"(d{state}/d{old_indep.name} <= 0 here, 7.3.37); use {old_indep.name} as the "
                       f"independent variable for this part of the flight")
         renamed = self._substituted(self.x[k], new_s, rhs=new_rhs)
+        # the rates are no longer velocities in time: no air-relative velocity is declared
         return replace(renamed, name=name or f"{self.name} vs {state}", x=ca.vertcat(*xs), s=new_s,
                        states=tuple(states), independent=self.states[k],
-                       guards=renamed.guards + (guard,))
+                       guards=renamed.guards + (guard,), air_velocity=(), ground_position=())
 
     def with_outputs(self, **outputs: tuple[Var, ca.SX] | Callable[["Model"], tuple[Var, ca.SX]]) -> "Model":
         """A new model with extra outputs ``name=(Var, expr)``; ``expr`` uses this model's symbols.

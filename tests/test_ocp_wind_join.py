@@ -75,12 +75,36 @@ def test_a_stated_jump_of_the_air_relative_velocity_matches_the_reference():
         assert final[n] == pytest.approx(ref[n], abs=1e-6), n
 
 
-def test_plain_continuity_is_a_different_flight():
-    """What the docstring warns about: continuity of u, w under a wind change is not the same flight."""
+def test_the_natural_statement_carries_the_ground_velocity_across():
+    """``link(a, b)`` with no jump: the models declare u, w air-relative, so the ground velocity carries across."""
     sol = two_zones(None)
     assert sol.success, sol.message
     ref = reference()
-    assert abs(sol["headwind"].final_state["x_f"] - ref["x_f"]) > 1.0        # [ft]
+    final = sol["headwind"].final_state
+    for n in ("u", "w", "x_f", "z_f", "theta"):
+        assert final[n] == pytest.approx(ref[n], abs=1e-6), n
+    # the ground-relative flight-path angle, the figure the 0.23° error was seen in
+    gamma = sol["headwind"].trajectory["gamma"][-1]
+    assert np.degrees(gamma) == pytest.approx(np.degrees(np.arctan2(
+        -(-ref["u"] * np.sin(ref["theta"]) + ref["w"] * np.cos(ref["theta"])),
+        ref["u"] * np.cos(ref["theta"]) + ref["w"] * np.sin(ref["theta"]) + HEADWIND)), abs=1e-5)
+
+
+def test_the_same_air_on_both_sides_is_plain_continuity():
+    """Equal winds: no jump is added (u, w continuous), whatever the models' parameters are called."""
+    from aerotraj.ocp.airmass import ground_velocity_jump
+    still, _ = models()
+    calm = ARROW_7_3_4.model().fix(V_wx=0.0, V_wz=0.0)
+    assert ground_velocity_jump(still, calm, still.state_names, {}) == {}
+    free = ARROW_7_3_4.model()                 # V_wx, V_wz free: one parameter of both phases
+    assert ground_velocity_jump(free, free, free.state_names, {}) == {}
+    assert set(ground_velocity_jump(still, free, free.state_names, {})) == {"u", "w"}
+
+
+def test_a_change_of_independent_variable_declares_no_air_velocity():
+    still, windy = models()
+    by_range = windy.with_independent("x_f")
+    assert by_range.air_velocity == () and still.air_velocity == ("u", "w")
 
 
 def test_a_jump_of_an_unknown_symbol_is_refused_with_the_way_to_write_it():

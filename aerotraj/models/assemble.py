@@ -8,6 +8,8 @@ acceleration solve and the standard outputs are written once here.
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import casadi as ca
 
 from .. import rigid_body
@@ -167,8 +169,11 @@ def assemble(name: str, layout: Layout, forces: ForceModel, mass, units: str = "
         outputs = [(in_unit_system(v, units), e) for v, e in outputs]
         return rates, outputs + extra, guards
 
-    return make_model(name, states=states, controls=controls, parameters=parameters,
-                      independent=TIME, build=build)
+    model = make_model(name, states=states, controls=controls, parameters=parameters,
+                       independent=TIME, build=build)
+    # u, v, w are relative to the air, x_f, y_f, z_f's rates relative to the ground (7.3.14)
+    return replace(model, air_velocity=("u", "w") if lon else ("u", "v", "w"),
+                   ground_position=("x_f", "z_f") if lon else ("x_f", "y_f", "z_f"))
 
 
 def _is_zero(e) -> bool:

@@ -24,7 +24,9 @@ Linkage. At an end of a phase (its ``"initial"`` or ``"final"`` point), a *point
 the values of the phase's states, controls and independent variable (its span start or
 end) by name. ``link(a, b)`` requires ``initial_b[n] = final_a[n] + jump[n]`` for every
 state or independent variable ``n`` both points have (controls may jump; ``names=``
-may join them, or a general link): the shared states, the span ends of two phases in
+may join them, or a general link): the shared states (but where two phases' winds
+differ, the ground velocity rather than the air-relative one, :mod:`aerotraj.ocp.airmass`),
+the span ends of two phases in
 the same independent variable, and across a change of independent variable the state
 that was the independent variable (a time phase's span end equals the time state ``t``
 of a range phase, whose span start equals the range state ``x_f`` of the time phase).
@@ -275,9 +277,12 @@ class MultiPhaseProblem:
             and parameters, or be callables ``jump(point_before) -> SX`` of the point
             before (the dict ``expr`` receives): the jump of an air-relative velocity
             where the wind changes, ``{"u": lambda end: -dW * ca.cos(end["theta"])}``.
-            Continuity carries each state's value across: where the phases' models
-            differ in what a state means (air-relative velocities under different
-            winds) state the jump.
+            Continuity carries each state's value across, except where both models
+            declare air-relative velocity states (``Model.air_velocity``, the rigid-body
+            models' ``u, v, w``) and their winds differ: there the ground velocity
+            carries across and the air-relative velocity jumps by itself
+            (:mod:`aerotraj.ocp.airmass`, 7.3.14); a jump stated for any of those states
+            replaces that automatic one.
         expr : callable, optional
             ``expr(point_before, point_after) -> SX`` of the two points (dicts of the
             phases' states, controls and independent variable by name, and shared

@@ -14,6 +14,7 @@ the phases' parameters mapped onto one parameter vector, adds one block per link
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from typing import Mapping
 
 import casadi as ca
@@ -22,6 +23,7 @@ import numpy as np
 from ..model import _unknown
 from ..trajectory import Trajectory
 from ._buffers import BufferedCall
+from .airmass import ground_velocity_jump
 from .blocks import Block, assemble_nlp, block_terms
 from .errors import ProblemError
 from .guess import initial_guess
@@ -205,6 +207,7 @@ class MultiPhaseSolver:
                 ("" if link.at == ("final", "initial") else f" ({link.at[0]} to {link.at[1]})")
             if link.expr is None:
                 names = self._linked_names(link, end, start, what)
+                link = self._with_air_jump(link, names)
                 exprs, kept = [], []
                 for n in names:
                     jump = _jump_value(link, n, end)
@@ -246,6 +249,12 @@ class MultiPhaseSolver:
             blocks.append(Block(fn, index[:, None], np.zeros((0, 1))))
             rows.append((lo, hi, scale, link, link_names))
         return blocks, rows
+
+    def _with_air_jump(self, link, names):
+        """``link`` with the jump of the air-relative velocity where the phases' winds differ (airmass)."""
+        models = (self.phases[link.before].problem.model, self.phases[link.after].problem.model)
+        auto = ground_velocity_jump(*models, names, link.jump)
+        return replace(link, jump={**link.jump, **auto}) if auto else link
 
     def _linked_names(self, link, point_a: dict, point_b: dict, what: str) -> list:
         """The names a continuity link joins: ``link.names``, or every state and independent variable both have."""
@@ -348,6 +357,11 @@ class MultiPhaseSolver:
         point[prev.problem.model.independent.name] = prev.span_values(dec_prev, p[self.parameter_map[before]])[end]
         for link in self.problem.links:
             if link.before == before and link.after == pname and link.continues and link.at[0] == side:
+                values = {**dict(zip(prev.parameter_names, p[self.parameter_map[before]])),
+                          **dict(zip(ps.parameter_names, p_local))}
+                auto = ground_velocity_jump(prev.problem.model, m, list(point), link.jump)
+                for n, jump in auto.items():
+                    point[n] = point[n] + jump(dict(point), values)
                 for n, jump in link.jump.items():
                     value = jump(dict(point)) if callable(jump) else self._shared_value(jump, shared, p)
                     point[n] = point.get(n, np.nan) + float(value)
