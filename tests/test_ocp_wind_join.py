@@ -111,3 +111,23 @@ def test_a_jump_of_an_unknown_symbol_is_refused_with_the_way_to_write_it():
     theta = ca.SX.sym("theta")
     with pytest.raises(ProblemError, match=r"jump=\{name: lambda end: \.\.\.\}"):
         two_zones({"u": 20.0 * ca.cos(theta)})
+
+
+def test_the_jump_in_three_dimensions_is_the_launch_state_in_the_new_wind():
+    """6-DOF arrow: still air → wind (−5, 7, 2) ft/s. Jumping the still-air launch state gives the
+    air-relative launch state in the wind (launch_state_6dof, 7.1.1 with 7.3.13), and the same
+    position rates."""
+    from aerotraj.models.projectile6dof import launch_state_6dof, projectile6dof_model
+    from aerotraj.ocp.airmass import ground_velocity_jump
+    wind = (-5.0, 7.0, 2.0)
+    base = projectile6dof_model()
+    still, windy = base.fix(V_wx=0.0, V_wy=0.0, V_wz=0.0), base.fix(V_wx=wind[0], V_wy=wind[1], V_wz=wind[2])
+    jumps = ground_velocity_jump(still, windy, still.state_names, {})
+    assert set(jumps) == {"u", "v", "w"}
+    before = {n: float(v) for n, v in launch_state_6dof(180.0, 0.3, 0.2).items()}
+    after = {**before, **{n: before[n] + j(before) for n, j in jumps.items()}}
+    expected = launch_state_6dof(180.0, 0.3, 0.2, wind=wind)
+    for n in ("u", "v", "w"):
+        assert after[n] == pytest.approx(float(expected[n]), abs=1e-10), n
+    for n in ("x_f", "y_f", "z_f"):
+        assert windy.derivatives(after)[n] == pytest.approx(still.derivatives(before)[n], abs=1e-10), n

@@ -93,7 +93,7 @@ def ground_velocity_jump(a: Model, b: Model, names, given) -> dict:
             xe = ca.vertcat(*[end[n] for n in a.state_names])
             pe = [symbols[n] if parameters is None else parameters[n] for n in pnames]
             out = dv(xe, ca.vertcat(*pe) if pe else ca.SX(0, 1))[k]
-            return float(out) if isinstance(out, ca.DM) else out
+            return out if isinstance(out, ca.SX) and not out.is_constant() else float(ca.evalf(out))
         return of
 
     return {n: jump(k) for k, n in enumerate(a.air_velocity)}
