@@ -61,13 +61,17 @@ class Block:
 
 def _scatter(rows: np.ndarray, cols: np.ndarray, values: ca.MX, shape) -> ca.MX:
     """Sparse matrix with ``values[k]`` added at ``(rows[k], cols[k])`` (duplicates summed)."""
+    if not rows.size:
+        return ca.MX(*shape)
     linear = cols.astype(np.int64) * shape[0] + rows.astype(np.int64)      # column-major (CCS) order
     unique, inverse = np.unique(linear, return_inverse=True)
-    summing = ca.DM(ca.Sparsity.triplet(unique.size, linear.size, inverse.tolist(), list(range(linear.size))),
-                    1.0)                                          # sorts the entries and sums duplicates
     pattern = ca.Sparsity.triplet(shape[0], shape[1], (unique % shape[0]).tolist(),
                                   (unique // shape[0]).tolist())
-    return ca.MX(pattern, ca.mtimes(summing, values)) if linear.size else ca.MX(*shape)
+    if unique.size == linear.size:                  # no duplicates: a permutation, not a summing matrix
+        return ca.MX(pattern, values[np.argsort(inverse).tolist()])
+    summing = ca.DM(ca.Sparsity.triplet(unique.size, linear.size, inverse.tolist(), list(range(linear.size))),
+                    1.0)                                          # sorts the entries and sums duplicates
+    return ca.MX(pattern, ca.mtimes(summing, values))
 
 
 def _nonzeros(matrix: ca.SX) -> ca.SX:
