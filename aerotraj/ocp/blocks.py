@@ -79,7 +79,21 @@ def _nonzeros(matrix: ca.SX) -> ca.SX:
     return ca.densify(matrix.nz[:]) if matrix.nnz() else ca.SX(0, 1)
 
 
-def block_terms(block: Block, w: ca.MX, p: ca.MX) -> tuple[ca.MX, ca.MX]:
+def gathered(block: Block, w: ca.MX) -> ca.MX:
+    """The block's variables, one column per instance, taken from the NLP variables ``w``.
+
+    Parameters
+    ----------
+    block : Block
+        The block.
+    w : casadi.MX
+        The NLP variables.
+    """
+    nv, n = block.index.shape
+    return ca.reshape(w[block.index.ravel(order="F").tolist()], nv, n)
+
+
+def block_terms(block: Block, w: ca.MX, p: ca.MX, V: ca.MX | None = None) -> tuple[ca.MX, ca.MX]:
     """The rows ``G`` (one column per instance, linear part included) and objective terms ``F`` of a block.
 
     Parameters
@@ -88,9 +102,11 @@ def block_terms(block: Block, w: ca.MX, p: ca.MX) -> tuple[ca.MX, ca.MX]:
         The block.
     w, p : casadi.MX
         The NLP variables and parameters.
+    V : casadi.MX, optional
+        ``gathered(block, w)`` when the caller has it already (one gather, not two).
     """
-    nv, n = block.index.shape
-    V = ca.reshape(w[block.index.ravel(order="F").tolist()], nv, n)
+    n = block.index.shape[1]
+    V = gathered(block, w) if V is None else V
     G, F = block.fn.map(n)(V, p, ca.DM(block.consts))
     if block.linear is not None:
         G = G + ca.mtimes(ca.DM(ca.sparsify(ca.DM(block.linear))), V)
@@ -130,9 +146,9 @@ def assemble_nlp(blocks: list[Block], n_w: int, n_p: int) -> tuple[dict, dict]:
         J, dfdv = ca.jacobian(gl, v), ca.densify(ca.gradient(fl, v))
         sig, lam_l = ca.SX.sym("sigma"), ca.SX.sym("lam", ng)
         H = ca.hessian(sig * fl + ca.dot(lam_l, gl), v)[0]
-        V = ca.reshape(w[b.index.ravel(order="F").tolist()], nv, n)
+        V = gathered(b, w)
         C = ca.DM(b.consts)
-        G, F = block_terms(b, w, p)
+        G, F = block_terms(b, w, p, V)
         g_parts.append(ca.vec(G))
         f += ca.sum2(F)
         inst = np.arange(n)
@@ -148,7 +164,7 @@ def assemble_nlp(blocks: list[Block], n_w: int, n_p: int) -> tuple[dict, dict]:
             lr, lc = lc, lr
             jac[0].append((row_base[None, :] + lr[:, None]).ravel(order="F"))
             jac[1].append(b.index[lc, :].ravel(order="F"))
-            jac[2].append(ca.MX(ca.DM(np.tile(b.linear[lr, lc], n))))
+            jac[2].append(ca.repmat(ca.MX(ca.DM(b.linear[lr, lc])), n, 1))      # not n stored copies
         if ca.depends_on(fl, v):
             Gn = ca.Function("grad_block", [v, pl, c], [dfdv]).map(n)(V, p, C)
             grad[0].append(b.index.ravel(order="F"))

@@ -297,12 +297,16 @@ def scaled_nlp(nlp: dict, derivatives: dict) -> tuple[dict, dict]:
     ws, ps = ca.MX.sym("w_scaled", n_w), ca.MX.sym("p_scaled", n_p + n_w + n_g + 1)
     p, S, R, F = ps[:n_p], ps[n_p:n_p + n_w], ps[n_p + n_w:n_p + n_w + n_g], ps[-1]
     w = S * ws
-    natural = ca.Function("nlp_natural", [nlp["x"], nlp["p"]], [nlp["f"], nlp["g"]])
-    f, g = natural(w, p)
-    f0, grad = derivatives["grad_f"](w, p)
-    g0, J = derivatives["jac_g"](w, p)
+    # inlined, not called: the scaled functions then share one work vector with the natural ones
+    f, g = ca.substitute([nlp["f"], nlp["g"]], [nlp["x"], nlp["p"]], [w, p])
+
+    def inline(name, *args):
+        return derivatives[name].call(list(args), True, False)
+
+    f0, grad = inline("grad_f", w, p)
+    g0, J = inline("jac_g", w, p)
     sigma, lam = ca.MX.sym("sigma"), ca.MX.sym("lam_g", n_g)
-    H = derivatives["hess_lag"](w, p, sigma / F, lam / R)
+    H, = inline("hess_lag", w, p, sigma / F, lam / R)
     Ds = ca.diag(S)
     scaled = {
         "grad_f": ca.Function("nlp_grad_f", [ws, ps], [f0 / F, S * grad / F], ["x", "p"], ["f", "grad_f_x"]),
