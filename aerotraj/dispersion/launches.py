@@ -26,9 +26,10 @@ import math
 import casadi as ca
 import numpy as np
 
-from ..launch import ProjectileLaunch, launch_state
+from ..launch import Launch3D, ProjectileLaunch, launch_state
 from ..models.projectile import ARROW_7_3_4, ARROW_DATA, ProjectileCase
 from ..models.projectile6dof import launch_state_6dof, projectile6dof_model
+from ..models.wind import Wind, along_wind
 
 __all__ = ["Launch", "PlanarLaunch", "SpatialLaunch", "VARIABLES", "UNITS", "DispersionError"]
 
@@ -66,7 +67,8 @@ class Launch:
     speed : float, optional
         Nominal launch speed relative to the ground [ft/s] (default the case's V0).
     wind_x, wind_z : float
-        Nominal constant wind in Earth axes [ft/s] (``wind_x`` > 0 a tailwind, 7.3.14).
+        Nominal constant wind in Earth axes [ft/s]: the model's ``V_wx, V_wz`` (7.3.14), the
+        physical vector (``wind_x`` > 0 blows toward the target, a tailwind; ``wind_z`` > 0 down).
     """
 
     #: The variables this model can disperse.
@@ -104,7 +106,7 @@ class Launch:
 
     @classmethod
     def aimed(cls, range: float, *, case: ProjectileCase = ARROW_7_3_4, height: float = 0.0,
-              speed: float | None = None, wind: float = 0.0) -> "PlanarLaunch":
+              speed: float | None = None, wind: "Wind | float" = 0.0) -> "PlanarLaunch":
         """The launch aimed at the target: the low-arc bow elevation of :mod:`aerotraj.launch`.
 
         Parameters
@@ -117,8 +119,10 @@ class Launch:
             Target height [ft].
         speed : float, optional
             Launch speed [ft/s].
-        wind : float
-            Constant horizontal wind [ft/s], headwind positive (as :meth:`ProjectileLaunch.elevation`).
+        wind : Wind or float
+            The constant head- or tailwind, as :meth:`ProjectileLaunch.elevation` takes it (a
+            :class:`~aerotraj.models.Wind`, or a number: the headwind [ft/s]); the launch
+            keeps its vector, ``wind_x = V_wx``.
 
         Raises
         ------
@@ -128,7 +132,7 @@ class Launch:
         hit = ProjectileLaunch(case).elevation(range, height=height, speed=speed, wind=wind)
         if not hit.success:
             raise DispersionError(f"cannot aim at the target: {hit.message}")
-        return cls(range, hit.elevation, case=case, height=height, speed=speed, wind_x=-wind)
+        return cls(range, hit.elevation, case=case, height=height, speed=speed, wind_x=along_wind(wind))
 
     @property
     def model(self):
@@ -249,13 +253,77 @@ class PlanarLaunch(Launch):
 class SpatialLaunch(Launch):
     """The nominal launch of the 6-DOF arrow, and its dispersed inputs: azimuth and crosswind too.
 
-    Parameters as for :class:`Launch`; the nominal azimuth is 0 (along ``x_f``) and the
-    nominal crosswind 0, so the aimed elevation of the vertical plane holds (the 6-DOF
-    model reproduces 7.3.35 there).
+    :meth:`aimed` gives the elevation and azimuth for a wind vector (a crosswind needs an
+    azimuth); without a crosswind the aim is the vertical plane's (the 6-DOF model
+    reproduces 7.3.35 there).
+
+    Parameters
+    ----------
+    range, elevation
+        As for :class:`Launch`.
+    azimuth : float
+        Nominal launch azimuth ψ0 [rad], right of ``x_f`` positive (default 0).
+    wind_y : float
+        Nominal crosswind ``V_wy`` [ft/s], the model's (7.3.14): from left to right positive.
+    **launch
+        ``case``, ``height``, ``speed``, ``wind_x``, ``wind_z`` as for :class:`Launch`.
     """
 
     variables = VARIABLES
     signals = {"height": "h", "crossrange": "y_f", "time": "t", "speed": "V", "angle": "gamma"}
+
+    def __init__(self, range: float, elevation: float, *, azimuth: float = 0.0, wind_y: float = 0.0, **launch):
+        super().__init__(range, elevation, **launch)
+        for name, val in (("azimuth", azimuth), ("wind_y", wind_y)):
+            if not math.isfinite(val):
+                raise DispersionError(f"{name} must be finite, got {val}")
+        self.azimuth, self.wind_y = float(azimuth), float(wind_y)
+
+    @property
+    def key(self) -> tuple:
+        """What defines the launch: its class and data, azimuth and crosswind too."""
+        return (*super().key, self.azimuth, self.wind_y)
+
+    @property
+    def nominal(self) -> dict[str, float]:
+        """The nominal value of each variable: the aim's azimuth and the wind vector too."""
+        return {**super().nominal, "azimuth": self.azimuth, "wind_y": self.wind_y}
+
+    @classmethod
+    def aimed(cls, range: float, *, case: ProjectileCase = ARROW_7_3_4, height: float = 0.0,
+              speed: float | None = None, wind: "Wind | float" = 0.0) -> "SpatialLaunch":
+        """The launch aimed at the target in 3-D: elevation and azimuth for the wind vector.
+
+        Without a crosswind or vertical wind the aim is the planar low-arc elevation (the
+        6-DOF arrow reproduces 7.3.35 in the vertical plane); with one it is the low-arc
+        elevation and azimuth of :meth:`aerotraj.launch.Launch3D.aim`, so the nominal
+        flight ends on the target.
+
+        Parameters
+        ----------
+        range, case, height, speed
+            As for :meth:`Launch.aimed`; the target is straight ahead (``y_f = 0``).
+        wind : Wind or float
+            A constant :class:`~aerotraj.models.Wind`, or a number: the headwind [ft/s].
+
+        Raises
+        ------
+        DispersionError
+            No aim hits the target, or the wind is not constant (the dispersed model's wind).
+        """
+        if not isinstance(wind, Wind):
+            wind = Wind.from_vector(along_wind(wind))
+        if wind.profile != "constant":
+            raise DispersionError(f"wind: the dispersion flies a constant wind, got the {wind.profile!r} profile; "
+                                  f"give Wind(profile='constant')")
+        if wind.cross == 0.0 and wind.vertical == 0.0:
+            return super().aimed(range, case=case, height=height, speed=speed, wind=wind)
+        aim = Launch3D(case, wind=wind, speed=speed).aim(range, 0.0, height)
+        if not aim.success:
+            raise DispersionError(f"cannot aim at the target: {aim.message}")
+        V_wx, V_wy, V_wz = wind.vector
+        return cls(range, aim.elevation, azimuth=aim.azimuth, wind_y=V_wy, case=case, height=height, speed=speed,
+                   wind_x=V_wx, wind_z=V_wz)
 
     def _build_model(self):
         """The 6-DOF arrow in range: states ``u v w p q r t y_f z_f e0 ex ey ez``."""
