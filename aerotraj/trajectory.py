@@ -4,8 +4,7 @@ A trajectory is a set of named signals sampled on a strictly monotonic grid of o
 independent variable (time ``t`` [s], or range ``x_f`` [ft] when the equations are
 written with range as the independent variable, Phillips eq. 7.3.37). It knows the unit
 and description of every signal, reads values at any point inside its range, writes
-and reads CSV and JSON exactly, and plots itself. See DESIGN.md, "Results are objects,
-not tuples".
+and reads CSV and JSON exactly, and plots itself: a result is an object, not a tuple.
 
 Trajectories are immutable: the arrays are stored read-only and derived signals are
 added by `Trajectory.with_signals`, which returns a new object.

@@ -1,7 +1,7 @@
 """Unit conversions for the edges of aerotraj: plots, printed tables and CLI flags.
 
 Inside the toolkit every quantity is in the consistent units chosen by the caller and
-angles are in radians (see DESIGN.md, "Units"). This module converts numbers at the
+angles are in radians (the user guide, *Model and units*). This module converts numbers at the
 boundary, e.g. a range in feet to yards for a table, or a pitch angle in radians to
 degrees for a plot::
 

@@ -5,7 +5,7 @@ Schema shipped with the package, ``aerotraj/data/aircraft.schema.json`` (draft
 2020-12; :data:`SCHEMA`); the loader reads its field tables, required keys, units,
 positivity rules and defaults from that file, so the schema, this page and the code
 cannot drift apart. The coefficient model itself is that of
-:mod:`aerotraj.aero.stability` (``shared/data/aircraft/README.md``).
+:mod:`aerotraj.aero.stability`.
 
 Axes
 ----

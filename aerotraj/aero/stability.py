@@ -1,6 +1,6 @@
 """A stability-derivative (coefficient) aircraft model read from an aircraft data file.
 
-The coefficient model is that of ``shared/data/aircraft/README.md`` (the format of
+The coefficient model is the one written out below (the file format is that of
 :mod:`aerotraj.aero.aircraft_data`). Body axes coincide with the stability axes of the
 reference flight. With ``V = |(u, v, w)|`` (7.1.2), ``α = atan2(w, u)`` (7.1.3), β by
 the file's ``sideslip`` (7.1.4 analytic or 7.1.5 experimental), ``q̄ = ½ρV²`` and ::

@@ -3,7 +3,7 @@
 ``aerotraj trim AIRCRAFT [--speed V] [--altitude H] [--gamma DEG | --bank DEG |
 --turn-rate DEG/S | --load-factor N | --beta DEG] [--atmosphere] [--json] [--out DIR] [--quiet]``
 
-AIRCRAFT is a data file (format: ``shared/data/aircraft/README.md``), a built-in name
+AIRCRAFT is a data file (format: :mod:`aerotraj.aero.aircraft_data`), a built-in name
 (``navion``) or an aircraft from JSBSim (``jsbsim:c172p``, a JSBSim ``.xml`` file or its
 folder: :mod:`aerotraj.apps._aircraft`). Speeds and altitudes are in the file's units
 (ft/s and ft for an English file, m/s and m for SI; a JSBSim aircraft is English), angles
